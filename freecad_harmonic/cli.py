@@ -88,8 +88,10 @@ def cmd_envelope(args):
     print(f"design: {design.tooth['form']} tooth, m = {design.module:g} mm, Z_F = {design.z_flex}, "
           f"Z_R = {design.z_circular}, omega* = {design.omega_star:g}, {design.wave_generator} wave generator")
     print(f"meshing depth {f['meshing_depth'] * 1e3:.1f} um; contact phi {right['contact_range_deg'][0]:.2f}.."
-          f"{right['contact_range_deg'][1]:.2f} deg ({right['teeth_in_contact']:.2f} tooth pairs per flank); "
-          f"min clearance {f['min_clearance'] * 1e3:.3f} um; fit max deviation {f['fit_max_deviation'] * 1e3:.3f} um")
+          f"{right['contact_range_deg'][1]:.2f} deg ({right['teeth_in_contact']:.2f} tooth pairs per flank)")
+    print(f"checked: min clearance {f['min_clearance'] * 1e3:.3f} um at any wave-generator angle "
+          f"(phi = {f['min_clearance_phi_deg']:.2f} deg); flank within {f['fit_max_deviation'] * 1e3:.3f} um "
+          f"of its target (band +-{design.fit_tol / 2 * 1e3:.3g} um)")
     print(f"engine time {result.timings['total'] * 1e3:.0f} ms; outputs in {os.path.abspath(args.out)}: "
           + ", ".join(sorted(os.path.basename(p) for p in paths.values())) + ", envelope.png, fit_deviation.png")
     return 0
@@ -120,7 +122,7 @@ def parser():
     top = argparse.ArgumentParser(
         prog="python3 -m freecad_harmonic",
         description="Conjugate circular-spline teeth for strain wave gears by envelope simulation.",
-        epilog="Lengths in mm, angles in degrees. Without --config the design is the seed's table: "
+        epilog="Lengths in mm, angles in degrees. Without --config the design is the classic example: "
                "m = 0.2 mm, Z_F = 200, Z_R = 202, omega* = 1.0, double-arc tooth.")
     sub = top.add_subparsers(dest="command", required=True)
     fmt = argparse.RawDescriptionHelpFormatter

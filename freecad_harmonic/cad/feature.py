@@ -27,9 +27,11 @@ FORM_NAMES = {"double_arc": "DoubleArc", "involute": "Involute", "s_tooth": "STo
 OUTPUTS = [
     # property, type, figure key, scale, doc
     ("MeshingDepth", "App::PropertyLength", "meshing_depth", "meshing depth at the major axis"),
-    ("TipClearanceMajor", "App::PropertyLength", "tip_clearance_major", "tip clearance at the major axis"),
+    ("RootClearanceMajor", "App::PropertyLength", "root_clearance_major",
+     "root clearance at the major axis: circular-spline root above the flexspline tip"),
     ("TipClearanceMinor", "App::PropertyLength", "tip_clearance_minor", "tip clearance at the minor axis"),
-    ("MinClearance", "App::PropertyDistance", "min_clearance", "smallest clearance (negative: interference)"),
+    ("MinClearance", "App::PropertyDistance", "min_clearance",
+     "true smallest clearance between the final curves and the flexspline tooth at any wave-generator angle"),
     ("MeshingOutGap", "App::PropertyLength", "max_meshing_out_gap", "largest gap during meshing-out"),
     ("FitDeviation", "App::PropertyLength", "fit_max_deviation", "largest deviation of the fitted flank"),
 ]
@@ -122,6 +124,8 @@ class HarmonicDrive:
             obj.FlexsplineDeformed = True
         if "OuterDiameter" not in have:
             obj.OuterDiameter = 0.0
+        if "TipClearanceMajor" in have:  # files before 0.2 named the root clearance so
+            obj.removeProperty("TipClearanceMajor")
         for name, ftype, _, doc in OUTPUTS:
             if name not in have:
                 obj.addProperty(ftype, name, "Results", doc)

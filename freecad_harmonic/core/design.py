@@ -16,11 +16,18 @@ import numpy as np
 
 from .errors import DesignError
 from .params import Param, check_all
-from .teeth import FORMS, ToothContext, build_outline, custom
+from .teeth import FORMS, SAMPLING, ToothContext, build_outline, custom
 
-#: the seed's window for omega*; outside it the design is allowed but warned about
+#: the window of omega* that the envelope-simulation literature recommends; outside
+#: it the design is allowed but warned about
 OMEGA_WINDOW = (0.8, 1.2)
+#: the default fit tolerance is m / FIT_DIVISOR (0.5 um at m = 0.2 mm)
+FIT_DIVISOR = 400.0
+#: an explicit fit tolerance, in multiples of m
+FIT_TOLERANCE = (1e-4, 0.05)
 WAVES = 2
+#: the largest w0 / r_m accepted (Z_F = 20 at omega* = 2 is 0.2)
+MAX_STRAIN = 0.25
 
 
 class DesignWarning(UserWarning):
@@ -36,9 +43,10 @@ PARAMS = [
           low_open=True, high=2.0),
     Param("wave_generator", "ellipse", "", "neutral-curve model", kind=str, choices=("ellipse", "cosine")),
     Param("neutral_offset", 0.0, "mm", "e: neutral layer to flexspline pitch circle", low=0.0, high=50.0),
-    Param("steps", 361, "1", "wave-generator positions over phi = -90..90 deg", kind=int, low=31, high=200001),
-    Param("rays", 2048, "1", "polar samples of the envelope over one circular-spline pitch", kind=int,
-          low=1000, high=200000),
+    Param("steps", 181, "1", "sampled wave-generator positions over phi = -90..90 deg (each ray's maximum is "
+          "then refined over continuous phi)", kind=int, low=31, high=200001),
+    Param("rays", 2048, "1", "polar samples of the envelope over one circular-spline pitch (the fit takes every "
+          "other one, the check all)", kind=int, low=1000, high=200000),
     Param("tip_clearance", 0.25, "m", "circular-spline tip circle above the flexspline tip at the minor axis",
           low=0.0, high=2.0),
     Param("root_clearance", 0.25, "m", "circular-spline root above the flexspline tip at the major axis",
@@ -47,10 +55,10 @@ PARAMS = [
           low=0.0, high=1.0),
     Param("fit_method", "bspline", "", "curve used for CAD and profile.csv", kind=str,
           choices=("bspline", "polynomial", "interpolating")),
-    Param("fit_tolerance", 0.0005, "mm", "fitted flank stays between the envelope and this far outside it",
-          low=1e-6, high=0.1),
+    Param("fit_tolerance", 0.0, "mm", "fitted flank stays between the envelope and this far outside it "
+          "(0: m / 400, 0.5 um at m = 0.2)", low=0.0, high=2.5),
     Param("poly_degree", 7, "1", "degree of the polynomial fit", kind=int, low=1, high=20),
-    Param("extraction", "polar", "", "envelope extraction (cartesian: the seed's max-Y per X, for comparison)",
+    Param("extraction", "polar", "", "envelope extraction (cartesian: the classic max-Y per X, for comparison)",
           kind=str, choices=("polar", "cartesian")),
 ]
 PARAM_BY_KEY = {p.key: p for p in PARAMS}
@@ -124,15 +132,21 @@ class Design(_Fields):
         if self.neutral_offset >= 0.5 * self.r_f:
             raise DesignError("neutral_offset", f"{self.neutral_offset:g} mm: allowed 0 <= e < r_F / 2 "
                               f"= {0.5 * self.r_f:g} mm")
-        if self.w0 >= 0.1 * self.r_m:
-            raise DesignError("omega_star", f"w0 = omega* m = {self.w0:g} mm is more than 10% of the neutral "
-                              f"radius r_m = {self.r_m:g} mm: allowed omega* < {0.1 * self.r_m / self.module:g}")
+        if self.w0 >= MAX_STRAIN * self.r_m:
+            raise DesignError("omega_star", f"w0 = omega* m = {self.w0:g} mm is more than {MAX_STRAIN:.0%} of the "
+                              f"neutral radius r_m = {self.r_m:g} mm: allowed omega* < "
+                              f"{MAX_STRAIN * self.r_m / self.module:.4g}")
         if self.backlash > 0 and self.backlash >= self.root_clearance * self.module:
             raise DesignError("backlash", f"{self.backlash:g} mm: allowed 0 <= backlash < root clearance "
                               f"({self.root_clearance * self.module:g} mm)")
+        if self.fit_tolerance and not FIT_TOLERANCE[0] * self.module <= self.fit_tolerance \
+                <= FIT_TOLERANCE[1] * self.module:
+            raise DesignError("fit_tolerance", f"{self.fit_tolerance:g} mm: allowed 0 (= m / {FIT_DIVISOR:g}) or "
+                              f"{FIT_TOLERANCE[0]:g} m <= fit_tolerance <= {FIT_TOLERANCE[1]:g} m "
+                              f"({FIT_TOLERANCE[0] * self.module:.4g} .. {FIT_TOLERANCE[1] * self.module:.4g} mm)")
         lo, hi = OMEGA_WINDOW
         if not lo <= self.omega_star <= hi:
-            warnings.warn(f"omega_star = {self.omega_star:g} is outside the seed's window {lo} <= omega* <= {hi}: "
+            warnings.warn(f"omega_star = {self.omega_star:g} is outside the recommended window {lo} <= omega* <= {hi}: "
                           "expect interference (below) or a risk of jumping (above)", DesignWarning, stacklevel=4)
         self.outline()  # the tooth form must give a geometry
 
@@ -170,6 +184,11 @@ class Design(_Fields):
         return self.r_m - self.w0
 
     @property
+    def fit_tol(self):
+        """The fit tolerance in mm: ``fit_tolerance``, or m / 400 when it is 0."""
+        return self.fit_tolerance or self.module / FIT_DIVISOR
+
+    @property
     def ratio(self):
         """Reduction ratio with the circular spline fixed, i = Z_F / (Z_R - Z_F)."""
         return self.z_flex / (self.z_circular - self.z_flex)
@@ -180,7 +199,8 @@ class Design(_Fields):
         return 2 * np.pi / self.z_circular
 
     def tooth_context(self):
-        return ToothContext(self.module, self.z_flex, self.z_circular, self.r_f, self.r_m, self.neutral_offset)
+        return ToothContext(self.module, self.z_flex, self.z_circular, self.r_f, self.r_m, self.neutral_offset,
+                            SAMPLING * self.module)
 
     def outline(self):
         """The flexspline tooth outline (n, 2) in the neutral-layer frame, mm."""

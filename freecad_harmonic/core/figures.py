@@ -4,82 +4,97 @@ All lengths in mm, angles in degrees.
 
 - meshing_depth: flexspline tip radius at the major axis minus the circular
   spline's tip circle: how deep the teeth overlap radially.
-- tip_clearance_major: circular-spline root circle minus the flexspline tip
+- root_clearance_major: circular-spline root circle minus the flexspline tip
   radius at the major axis. tip_clearance_minor: circular-spline tip circle minus
   the flexspline tip radius at the minor axis.
-- contact_range (per flank): the wave-generator angles phi of the contributing
-  conjugate points above the tip circle (true contact on the working flank);
-  contact_positions: how many of the simulated positions form the envelope there;
-  teeth_in_contact = 2 waves x Z_F x (range width) / 360 deg, per flank.
-- min_clearance: the smallest gap between any position of the flexspline tooth
-  (its vertices) and the final profile, as normal distance to first order,
-  gap_n = (r_CS(theta) - r) r_CS / sqrt(r_CS^2 + r_CS'^2); negative = interference.
+- contact (per flank): the working flank is where the final profile follows the
+  envelope (above the tip circle, below the lifted root band). Each of its rays is
+  formed by the flexspline tooth at one wave-generator angle phi (the maximum over
+  continuous phi, :func:`.envelope.refine`: for a smooth part of the tooth the
+  point where the envelope equation holds, for a corner the point its path
+  reaches), so those angles are the wave-generator angles of contact.
+  contact_range: their extent; contact_positions: how many of the simulated
+  positions lie in it; teeth_in_contact = 2 waves x Z_F x (range width) / 360 deg.
+- min_clearance: the true smallest clearance between the final curves and the
+  flexspline tooth at any wave-generator angle (:mod:`.verify`); negative =
+  interference.
 - max_meshing_out_gap: after the last contact (phi > phi_end) and until the
-  flexspline tip drops below the tip circle (phi_exit), the largest of the per-position
-  smallest gaps: how loose the tooth is before it disengages (risk of jumping).
-- double_contact_positions: positions whose contributing contact lies on both flanks.
+  flexspline tip drops below the tip circle (phi_exit), the largest of the
+  per-position smallest gaps: how loose the tooth is before it disengages (risk of
+  jumping).
+- double_contact_positions: simulated positions whose tooth forms both working flanks.
+- fit_max_deviation: largest normal deviation of the final flank curves from their
+  target, measured along the curves and on the rays the fit did not see.
 """
 import numpy as np
 
-from .profile import polar
+from .envelope import polar_hits
+from .verify import profile_radius
+
+#: every how many envelope rays the meshing-out gap is measured
+GAP_EVERY = 4
 
 
-def _clearance(X, Y, profile_points, period):
-    """Signed first-order normal gap of every placed vertex to the profile (p, v)."""
-    th_p, r_p, dr_p = polar(profile_points)
-    theta = np.arctan2(X, Y)
-    folded = (theta + period / 2) % period - period / 2
-    r_cs = np.interp(folded, th_p, r_p)
-    slope = np.interp(folded, th_p, dr_p)
-    return (r_cs - np.hypot(X, Y)) * r_cs / np.sqrt(r_cs ** 2 + slope ** 2)
+def working_rays(boundary, space):
+    """Boolean masks (left, right) of the rays on the working flanks."""
+    th, r = boundary.theta, space.r_target
+    work = (r > space.r_tip) & (r < space.r_working) & (th > space.flank_range[0]) & (th < space.flank_range[1])
+    return work & (th < space.theta_centre), work & (th >= space.theta_centre)
 
 
-def meshing_figures(design, phi, X, Y, boundary, conj, space, profile_points, fit_dev):
-    period = design.pitch_angle
-    deg = np.degrees(phi)
-    gap = _clearance(X, Y, profile_points, period)
-    per_position = gap.min(axis=1)
+def meshing_out_gap(design, phi, X, Y, space, graph, phi_end):
+    """(largest per-position smallest gap, phi_exit) for phi_end < phi <= phi_exit."""
     tip_radius = np.hypot(X, Y).max(axis=1)
+    after = phi > phi_end
+    below = np.flatnonzero(after & (tip_radius < space.r_tip))
+    exit_k = below[0] if below.size else len(phi) - 1
+    window = np.flatnonzero(after & (np.arange(len(phi)) <= exit_k))
+    if not window.size:
+        return 0.0, float(phi[exit_k])
+    theta_p, r_p, slope_p = graph
+    rays = space.theta[::GAP_EVERY]
+    hits = polar_hits(X[window], Y[window], rays, design.pitch_angle)
+    r_cs = np.interp(rays, theta_p, r_p)
+    normal = r_cs / np.sqrt(r_cs ** 2 + np.interp(rays, theta_p, slope_p) ** 2)
+    gaps = ((r_cs[None, :] - hits) * normal[None, :]).min(axis=1)
+    return float(gaps.max()), float(phi[exit_k])
 
-    r_conj = np.hypot(conj.x, conj.y)
-    th_conj = (np.arctan2(conj.x, conj.y) + period / 2) % period - period / 2
-    working = conj.contributing & (r_conj > space.r_tip)
-    flanks = {}
-    on_flank = {}
-    for name, side in (("left", th_conj < space.theta_centre), ("right", th_conj >= space.theta_centre)):
-        sel = working & side
-        rays = (boundary.r > space.r_tip) & ((boundary.theta < space.theta_centre) == (name == "left"))
-        if sel.any():
-            lo, hi = float(np.degrees(conj.phi[sel].min())), float(np.degrees(conj.phi[sel].max()))
+
+def meshing_figures(design, phi, X, Y, boundary, space, parts, check):
+    flanks, formed = {}, {}
+    masks = dict(zip(("left", "right"), working_rays(boundary, space)))
+    step = phi[1] - phi[0]
+    for name, sel in masks.items():
+        angles = boundary.phi[sel]
+        if angles.size:
+            lo, hi = float(np.degrees(angles.min())), float(np.degrees(angles.max()))
         else:
-            lo = hi = float("nan")
-        width = hi - lo if sel.any() else 0.0
+            lo = hi = None
+        width = hi - lo if angles.size else 0.0
+        positions = set(np.round((angles - phi[0]) / step).astype(int).tolist())
         flanks[name] = {"contact_range_deg": [lo, hi], "contact_width_deg": width,
-                        "contact_positions": int(len(np.unique(boundary.position[rays]))),
-                        "teeth_in_contact": 2 * design.z_flex * width / 360.0}
-        on_flank[name] = set(np.searchsorted(phi, conj.phi[sel]).tolist())
-    double = len(on_flank["left"] & on_flank["right"])
-
-    phi_end = np.degrees(conj.phi[working].max()) if working.any() else 0.0
-    after = deg > phi_end
-    below = after & (tip_radius < space.r_tip)
-    phi_exit = deg[below][0] if below.any() else deg[-1]
-    out_window = after & (deg <= phi_exit)
-    max_gap = float(per_position[out_window].max()) if out_window.any() else 0.0
-
+                        "contact_positions": len(positions),
+                        "teeth_in_contact": 2 * design.z_flex * width / 360.0,
+                        "working_rays": int(sel.sum())}
+        formed[name] = positions
+    contact = np.concatenate([boundary.phi[m] for m in masks.values()])
+    phi_end = float(contact.max()) if contact.size else 0.0
+    graph = profile_radius(parts)
+    gap, phi_exit = meshing_out_gap(design, phi, X, Y, space, graph, phi_end)
     return {
         "meshing_depth": space.tip_major - space.r_tip,
-        "tip_clearance_major": space.r_root - space.tip_major,
+        "root_clearance_major": space.r_root - space.tip_major,
         "tip_clearance_minor": space.r_tip - space.tip_minor,
         "flexspline_tip_radius_major": space.tip_major,
         "flexspline_tip_radius_minor": space.tip_minor,
         "circular_spline_tip_radius": space.r_tip,
         "circular_spline_root_radius": space.r_root,
         "flanks": flanks,
-        "min_clearance": float(gap.min()),
-        "min_clearance_phi_deg": float(deg[np.argmin(per_position)]),
-        "max_meshing_out_gap": max_gap,
-        "meshing_out_window_deg": [float(phi_end), float(phi_exit)],
-        "double_contact_positions": int(double),
-        "fit_max_deviation": float(np.abs(fit_dev).max()),
+        "min_clearance": check.min_clearance,
+        "min_clearance_phi_deg": float(np.degrees(check.phi)),
+        "min_clearance_theta_deg": float(np.degrees(check.theta)),
+        "max_meshing_out_gap": gap,
+        "meshing_out_window_deg": [float(np.degrees(phi_end)), float(np.degrees(phi_exit))],
+        "double_contact_positions": len(formed["left"] & formed["right"]),
+        "fit_max_deviation": check.band_deviation,
     }

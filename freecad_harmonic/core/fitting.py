@@ -1,20 +1,27 @@
-"""Fits of a circular-spline flank: the seed's three methods.
+"""Fits of one smooth piece of a circular-spline flank: the three methods of the envelope-simulation literature.
 
 Each fit returns a :class:`FitCurve` in B-spline form (degree, clamped knot vector,
-poles), ready to become an OCC B-spline without re-interpolation, and the signed
-normal deviations of the target points from it (positive: the curve lies outside
-the tooth space, in the circular spline's material).
+poles), ready to become an OCC B-spline without re-interpolation, and its signed
+deviation from the target (positive: the curve lies outside the tooth space, in the
+circular spline's material).
 
-- ``bspline``: weighted least-squares cubic B-spline, chord-length parameter,
-  interior knots spread evenly in length plus turning, end poles fixed on the flank's end points, weights equal to
-  each point's share of the flank length. The fewest poles that keep the largest
-  deviation within the tolerance are found by doubling, then bisection.
-- ``polynomial``: y'(x') of a given degree in the frame of the flank's chord (the
-  seed's polynomial, made fair to steep flanks), converted exactly to one Bezier span.
+The deviation is measured **along the curve**, not at the points it was fitted to:
+the curve is evaluated at the parameter of every target point and half-way between
+them, and each such point is compared with the target polyline at the same polar
+angle (the radial gap times r / sqrt(r^2 + r'^2) is its normal distance). A curve
+that folds back in polar angle, or leaves the target's angular range, has an
+infinite deviation.
+
+- ``bspline``: weighted least-squares cubic B-spline, chord-length parameter, end
+  poles on the piece's end points. Interior knots are spread evenly in a measure of
+  length plus turning, then moved so that every knot span holds at least
+  :data:`MIN_PER_SPAN` target points (no span without data: the least-squares
+  problem keeps full rank and no pole can run away). The fewest poles whose
+  deviation stays within the band are found by doubling, then bisection.
+- ``polynomial``: y'(x') of a given degree in the frame of the piece's chord (the
+  classic polynomial, made fair to steep flanks), converted exactly to one Bezier span.
 - ``interpolating``: a cubic interpolating spline through every other point; the
   points in between measure how far it strays.
-
-Deviation: each target point's distance to its foot on the curve (Newton projection).
 """
 from collections import namedtuple
 from math import comb
@@ -22,8 +29,13 @@ from math import comb
 import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline
 
+from .errors import DesignError
+
 FitCurve = namedtuple("FitCurve", "degree knots poles")
 FitResult = namedtuple("FitResult", "method curve deviation max_dev rms_dev")
+
+#: target points at least in every knot span of a least-squares B-spline
+MIN_PER_SPAN = 4
 
 
 def evaluate(curve, u):
@@ -36,40 +48,55 @@ def chord_parameter(pts):
     return s / s[-1]
 
 
-def flank_normals(pts, outward_left):
-    """Unit normals of a polyline, to its left if ``outward_left`` else to its right."""
-    d = np.gradient(pts, axis=0)
-    n = np.column_stack([-d[:, 1], d[:, 0]]) / np.hypot(d[:, 0], d[:, 1])[:, None]
-    return n if outward_left else -n
+def check_parameters(u):
+    """Parameters where a curve fitted to points with chord parameters u is checked:
+    each point's own and the middle between neighbours."""
+    out = np.empty(2 * len(u) - 1)
+    out[0::2] = u
+    out[1::2] = 0.5 * (u[:-1] + u[1:])
+    return out
 
 
-def signed_deviation(curve, pts, normals, iterations=4):
-    """Signed normal distance from each point to the curve (see module docstring).
+class PolarTarget:
+    """A target polyline as a polar graph r(theta) (theta clockwise from +Y)."""
 
-    The foot of each point is found by Newton's method on (C(u) - p) . C'(u) = 0,
-    starting from the point's chord-length parameter.
-    """
-    spl = BSpline(curve.knots, curve.poles, curve.degree)
-    d1, d2 = spl.derivative(1), spl.derivative(2)
-    u = chord_parameter(pts)
-    for _ in range(iterations):
-        diff = spl(u) - pts
-        c1, c2 = d1(u), d2(u)
-        num = np.einsum("ij,ij->i", diff, c1)
-        den = np.einsum("ij,ij->i", c1, c1) + np.einsum("ij,ij->i", diff, c2)
-        u = np.clip(u - num / den, 0.0, 1.0)
-    diff = spl(u) - pts
-    return np.hypot(diff[:, 0], diff[:, 1]) * np.sign(np.einsum("ij,ij->i", diff, normals) + 1e-300)
+    def __init__(self, pts):
+        theta = np.arctan2(pts[:, 0], pts[:, 1])
+        self.sense = 1.0 if theta[-1] >= theta[0] else -1.0
+        order = slice(None) if self.sense > 0 else slice(None, None, -1)
+        self.theta, self.r = theta[order], np.hypot(pts[:, 0], pts[:, 1])[order]
+        if np.any(np.diff(self.theta) <= 0):
+            raise DesignError("tooth", "the tooth space is not a graph over the polar angle")
+        self.slope = np.gradient(self.r, self.theta) if len(self.theta) > 2 else \
+            np.full(len(self.theta), (self.r[-1] - self.r[0]) / (self.theta[-1] - self.theta[0]))
+
+    def deviation(self, points):
+        """Signed normal distance (mm) of curve points, in order along the curve, from
+        the target; +inf where the curve folds back or leaves the target's range."""
+        theta = np.arctan2(points[:, 0], points[:, 1])
+        r = np.hypot(points[:, 0], points[:, 1])
+        span = 1e-9 * (self.theta[-1] - self.theta[0])
+        bad = (theta < self.theta[0] - span) | (theta > self.theta[-1] + span)
+        steps = np.diff(theta) * self.sense
+        folded = np.concatenate([[False], steps < -span])
+        r_t = np.interp(theta, self.theta, self.r)
+        slope = np.interp(theta, self.theta, self.slope)
+        dev = (r - r_t) * r_t / np.sqrt(r_t ** 2 + slope ** 2)
+        dev[bad | folded] = np.inf
+        return dev
 
 
-def _result(method, curve, pts, normals):
-    dev = signed_deviation(curve, pts, normals)
-    return FitResult(method, curve, dev, float(np.abs(dev).max()), float(np.sqrt(np.mean(dev ** 2))))
+def _result(method, curve, pts, target=None):
+    target = target or PolarTarget(pts)
+    dev = target.deviation(evaluate(curve, check_parameters(chord_parameter(pts))))
+    finite = np.isfinite(dev).all()
+    return FitResult(method, curve, dev, float(np.abs(dev).max()),
+                     float(np.sqrt(np.mean(dev ** 2))) if finite else float("inf"))
 
 
 def knot_measure(pts):
     """Cumulative (length + turning) measure along the points, 0..1: interior knots
-    are spread evenly in it, so bends and kinks get more knots than straight runs."""
+    are spread evenly in it, so bends get more knots than straight runs."""
     d = np.diff(pts, axis=0)
     seg = np.hypot(d[:, 0], d[:, 1])
     heading = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
@@ -80,11 +107,33 @@ def knot_measure(pts):
     return cum / cum[-1]
 
 
+def max_poles(count, degree=3):
+    """Most poles a least-squares fit of ``count`` points may have: MIN_PER_SPAN
+    points in every span."""
+    return max(degree + 1, (count - 1) // MIN_PER_SPAN + degree)
+
+
+def interior_knots(u, measure, spans):
+    """``spans - 1`` interior knots, even in ``measure``, each span holding at least
+    MIN_PER_SPAN of the parameters u (forward and backward passes on the indices)."""
+    count = len(u)
+    want = np.searchsorted(measure, np.arange(1, spans) / spans)
+    idx = want.copy()
+    for t in range(len(idx)):  # at least MIN_PER_SPAN points before each knot
+        low = (idx[t - 1] if t else 0) + MIN_PER_SPAN
+        idx[t] = max(idx[t], low)
+    for t in range(len(idx) - 1, -1, -1):  # and after it
+        high = (idx[t + 1] if t + 1 < len(idx) else count) - MIN_PER_SPAN
+        idx[t] = min(idx[t], high)
+    idx = np.clip(idx, 1, count - 1)
+    return 0.5 * (u[idx - 1] + u[idx])
+
+
 def lsq_bspline(pts, n_poles, degree=3):
     """Weighted least-squares B-spline with the end poles on the end points."""
     u = chord_parameter(pts)
-    levels = np.linspace(0.0, 1.0, n_poles - degree + 1)[1:-1]
-    inner = np.interp(levels, knot_measure(pts), u)
+    n_poles = min(n_poles, max_poles(len(pts), degree))
+    inner = interior_knots(u, knot_measure(pts), n_poles - degree)
     knots = np.concatenate([np.zeros(degree + 1), inner, np.ones(degree + 1)])
     basis = BSpline.design_matrix(u, knots, degree).toarray()
     seg = np.hypot(*np.diff(pts, axis=0).T)
@@ -94,28 +143,41 @@ def lsq_bspline(pts, n_poles, degree=3):
     return FitCurve(degree, knots, np.vstack([pts[0], inner_poles, pts[-1]]))
 
 
-def fit_bspline(pts, normals, tol, degree=3):
-    """The B-spline with the fewest poles whose largest deviation is within tol."""
-    lo, hi = degree, None  # lo: known to fail (or too few), hi: known to pass
-    n = degree + 1
-    cap = max(degree + 2, len(pts) - 1)
+def polyline(pts):
+    """The target itself as a degree-1 B-spline (for pieces too short for a cubic)."""
+    u = chord_parameter(pts)
+    return FitCurve(1, np.concatenate([[0.0], u, [1.0]]), pts.copy())
+
+
+def fit_bspline(pts, tol, degree=3):
+    """The B-spline with the fewest poles whose deviation stays within +-tol, checked
+    along the whole curve. A piece of fewer than 2 MIN_PER_SPAN + 1 points (a short
+    run between two corners) is the polyline of its points. Raises DesignError
+    (``fit_tolerance``) when no B-spline meets the tolerance."""
+    target = PolarTarget(pts)
+    if len(pts) < 2 * MIN_PER_SPAN + 1:
+        return _result("bspline", polyline(pts), pts, target)
+    cap = max_poles(len(pts), degree)
     cache = {}
 
     def trial(k):
         if k not in cache:
-            cache[k] = _result("bspline", lsq_bspline(pts, k, degree), pts, normals)
+            cache[k] = _result("bspline", lsq_bspline(pts, k, degree), pts, target)
         return cache[k]
 
-    while n <= cap:
+    lo, n, hi = degree, degree + 1, None  # lo: known to fail (or too few), hi: known to pass
+    while hi is None:
         if trial(n).max_dev <= tol:
             hi = n
+        elif n >= cap:
             break
-        lo, n = n, (2 * n if n < cap else cap + 1)
-        n = min(n, cap) if lo < cap else n
+        else:
+            lo, n = n, min(2 * n, cap)
     if hi is None:
         best = min(cache.values(), key=lambda r: r.max_dev)
-        raise ValueError(f"no B-spline with up to {cap} poles meets the fit tolerance "
-                         f"{tol * 1e3:g} um (best {best.max_dev * 1e3:.3f} um)")
+        raise DesignError("fit_tolerance", f"no B-spline with up to {cap} poles keeps a flank piece within "
+                          f"+-{tol * 1e3:.4g} um of the envelope (best {best.max_dev * 1e3:.4g} um): "
+                          "raise fit_tolerance or rays")
     while hi - lo > 1:
         mid = (lo + hi) // 2
         if trial(mid).max_dev <= tol:
@@ -125,7 +187,7 @@ def fit_bspline(pts, normals, tol, degree=3):
     return trial(hi)
 
 
-def fit_polynomial(pts, normals, degree):
+def fit_polynomial(pts, degree):
     """Polynomial y'(x') in the chord frame, returned as one Bezier span."""
     origin, chord = pts[0], pts[-1] - pts[0]
     length = np.hypot(*chord)
@@ -133,6 +195,7 @@ def fit_polynomial(pts, normals, degree):
     ey = np.array([-ex[1], ex[0]])
     local = np.column_stack([(pts - origin) @ ex, (pts - origin) @ ey])
     s = local[:, 0] / length
+    degree = min(degree, len(pts) - 1)
     coef = np.polynomial.polynomial.polyfit(s, local[:, 1], degree)
     power = np.zeros((degree + 1, 2))
     power[:, 1] = coef
@@ -141,14 +204,16 @@ def fit_polynomial(pts, normals, degree):
                      for j in range(degree + 1)])
     poles = origin + bern[:, :1] * ex + bern[:, 1:] * ey
     knots = np.concatenate([np.zeros(degree + 1), np.ones(degree + 1)])
-    return _result("polynomial", FitCurve(degree, knots, poles), pts, normals)
+    return _result("polynomial", FitCurve(degree, knots, poles), pts)
 
 
-def fit_interpolating(pts, normals):
+def fit_interpolating(pts):
     """Cubic interpolating spline through every other point (chord-length knots)."""
     keep = np.arange(0, len(pts), 2)
     if keep[-1] != len(pts) - 1:
         keep = np.append(keep, len(pts) - 1)
+    if len(keep) < 4:
+        return _result("interpolating", polyline(pts), pts)
     u = chord_parameter(pts[keep])
     spl = make_interp_spline(u, pts[keep], k=3)
-    return _result("interpolating", FitCurve(3, spl.t, spl.c), pts, normals)
+    return _result("interpolating", FitCurve(3, spl.t, spl.c), pts)

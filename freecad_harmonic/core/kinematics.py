@@ -119,12 +119,13 @@ def wave_generator(design):
 class TabulatedPose:
     """Cubic-spline table of a model's pose over phi in [-pi/2 - 0.05, pi/2 + 0.05].
 
-    With 4097 nodes the interpolation error is below 1e-12 mm (h^4 |f''''| / 384),
+    With 1025 nodes the interpolation error is below 1e-9 mm (h^4 |f''''| / 384, for
+    m <= 50 mm and Z_F <= 3000),
     and the table also gives the derivatives d(rho, gamma, psi)/dphi that the
     envelope equation needs. Used where poses are wanted at many scattered angles.
     """
 
-    def __init__(self, wg, nodes=4097):
+    def __init__(self, wg, nodes=1025):
         from scipy.interpolate import CubicSpline
 
         phi = np.linspace(-np.pi / 2 - 0.05, np.pi / 2 + 0.05, nodes)

@@ -1,23 +1,33 @@
 """One call from a design to the circular-spline tooth space and its figures.
 
 ``run_design(design)`` does: tooth outline -> family of positions over
-phi = -90..90 deg -> outer boundary (polar, or the seed's Cartesian for comparison)
--> conjugate points -> tooth space (backlash, tip and root circles) -> the three fits
-of both flanks -> final profile -> meshing figures. Every stage is timed.
+phi = -90..90 deg -> exact outer boundary (polar, maximum over continuous phi; or
+the classic Cartesian extraction for comparison) -> tooth space (backlash, tip and
+root circles, corners) -> the three fits of every flank piece -> the check of the
+final curves against the exact envelope (:mod:`.verify`) -> meshing figures.
+Every stage is timed.
+
+What the engine cannot vouch for it refuses with one :class:`DesignError`: a design
+that does not mesh (no meshing depth, no contact on a flank), or final curves that
+the check finds penetrated or out of their band.
 """
+import math
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import envelope, fitting, profile
-from .conjugate import conjugate_points
+from . import envelope, fitting, profile, verify
 from .envelope import Boundary
+from .errors import DesignError
 from .figures import meshing_figures
-from .kinematics import TabulatedPose, wave_generator
+from .kinematics import TabulatedPose, place, wave_generator
 from .toothspace import tooth_space
 
 FIT_METHODS = ("bspline", "polynomial", "interpolating")
+#: a ray's sampled maximum is refined over continuous phi unless its neighbours bound
+#: it within this many m of the true maximum (a tenth of verify.PENETRATION)
+ENVELOPE_SKIP = 2.5e-5
 
 
 @dataclass
@@ -27,10 +37,10 @@ class Result:
     phi: np.ndarray
     X: np.ndarray
     Y: np.ndarray
-    boundary: Boundary
-    conjugate: object
+    boundary: Boundary    # the exact envelope on every ray
     space: object
-    fits: dict            # method -> {"left": FitResult, "right": FitResult}
+    fits: dict            # method -> {"left": [FitResult per piece], "right": [...]}
+    checks: dict          # method -> verify.Check of that method's tooth space
     pieces: list          # profile pieces of the chosen method (Arc / Flank)
     profile: np.ndarray   # final tooth space points, polar order
     figures: dict
@@ -42,66 +52,108 @@ class Result:
 
     def report(self):
         d = self.design
-        fits = {m: {side: {"max_dev_um": r.max_dev * 1e3, "rms_dev_um": r.rms_dev * 1e3,
-                           "poles": int(len(r.curve.poles)), "degree": int(r.curve.degree)}
-                    for side, r in v.items()} for m, v in self.fits.items()}
+        fits = {}
+        for method, sides in self.fits.items():
+            c = self.checks[method]
+            fits[method] = {
+                "min_clearance_um": _um(c.min_clearance), "band_deviation_um": _um(c.band_deviation),
+                "accepted": bool(c.ok), "reason": c.reason or None,
+                **{side: [{"max_dev_um": _um(r.max_dev), "poles": int(len(r.curve.poles)),
+                           "degree": int(r.curve.degree)} for r in res] for side, res in sides.items()}}
         return {
             "design": d.to_dict(),
             "derived": d.derived(),
             "figures": self.figures,
             "fits": fits,
-            "fit_band_um": [d.backlash * 1e3, (d.backlash + d.fit_tolerance) * 1e3],
+            "fit_band_um": [d.backlash * 1e3, (d.backlash + d.fit_tol) * 1e3],
+            "penetration_limit_um": verify.PENETRATION * d.module * 1e3,
             "outline_points": int(len(self.outline)),
             "timings_ms": {k: v * 1e3 for k, v in self.timings.items()},
         }
 
 
+def _um(value):
+    return None if value is None or not math.isfinite(value) else value * 1e3
+
+
 def _mirrored(left, right):
     """True when the right flank is the mirror image of the left (symmetric tooth)."""
-    return left.shape == right.shape and np.allclose(right, left * [-1.0, 1.0], rtol=0, atol=1e-12)
+    return len(left) == len(right) and all(
+        a.shape == b.shape and np.allclose(b, a * [-1.0, 1.0], rtol=0, atol=1e-12) for a, b in zip(left, right))
+
+
+def _fit_piece(method, pts, design):
+    if method == "bspline":
+        return fitting.fit_bspline(pts, design.fit_tol / 2)
+    if method == "polynomial":
+        return fitting.fit_polynomial(pts, design.poly_degree)
+    return fitting.fit_interpolating(pts)
 
 
 def _fit_all(space, design):
-    """All three fits of both flanks; a symmetric tooth space is fitted once and mirrored."""
-    band = design.fit_tolerance / 2
+    """All three fits of every flank piece; a symmetric tooth space is fitted once
+    and mirrored. The comparison fits see each flank whole (the classic way)."""
     symmetric = _mirrored(space.left, space.right)
     out = {}
     for method in FIT_METHODS:
         out[method] = {}
-        for side, pts, left_normal in (("left", space.left, True), ("right", space.right, False)):
+        for side in ("left", "right"):
             if side == "right" and symmetric:
-                res = out[method]["left"]
-                curve = res.curve._replace(poles=res.curve.poles * [-1.0, 1.0])
-                out[method][side] = res._replace(curve=curve)
+                out[method][side] = [r._replace(curve=r.curve._replace(poles=r.curve.poles * [-1.0, 1.0]))
+                                     for r in out[method]["left"]]
                 continue
-            normals = fitting.flank_normals(pts, left_normal)
-            if method == "bspline":
-                res = fitting.fit_bspline(pts, normals, band)
-            elif method == "polynomial":
-                res = fitting.fit_polynomial(pts, normals, design.poly_degree)
-            else:
-                res = fitting.fit_interpolating(pts, normals)
-            out[method][side] = res
+            flank = getattr(space, side)
+            if method != "bspline":
+                flank = [np.vstack([flank[0]] + [p[1:] for p in flank[1:]])]
+            out[method][side] = [_fit_piece(method, pts, design) for pts in flank]
     return out
 
 
-def _cartesian(design, X, Y, n):
-    """The seed's extraction resampled onto the polar grid (for comparison)."""
+def _cartesian(design, X, Y, theta):
+    """The classic extraction resampled onto the polar rays (for comparison)."""
     half = design.r_g * np.sin(design.pitch_angle / 2) * 1.05
-    x, y, pos = envelope.cartesian_boundary(X, Y, design.pitch_angle, n, half)
+    x, y, pos = envelope.cartesian_boundary(X, Y, design.pitch_angle, len(theta), half)
     ok = np.isfinite(y)
     th, r = np.arctan2(x[ok], y[ok]), np.hypot(x[ok], y[ok])
-    grid = -design.pitch_angle / 2 + design.pitch_angle * np.arange(n) / (n - 1)
-    return Boundary(grid, np.interp(grid, th, r), np.interp(grid, th, pos[ok]).round().astype(int))
+    return np.interp(theta, th, r)
+
+
+def _junction_envelope(parts, boundary, space, X, Y, outline, table, phi, period, scale):
+    """The exact envelope, target and forming angle on the rays and on every
+    junction of two pieces, merged in polar order.
+
+    A junction lies between two rays; the tooth positions that can form the envelope
+    there are those near the ones that form its two neighbours (the envelope is
+    continuous), so only that run of positions is searched (about 20 x faster).
+    """
+    extra = profile.junctions(parts)
+    extra = np.unique(extra[(extra > boundary.theta[0]) & (extra < boundary.theta[-1])])
+    if not extra.size:
+        return boundary.theta, boundary.r, boundary.phi, space.r_target
+    r, ph = np.empty(len(extra)), np.empty(len(extra))
+    for j, th in enumerate(extra):
+        i = int(np.searchsorted(boundary.theta, th))
+        near = boundary.position[[i - 1, i]]
+        lo, hi = max(int(near.min()) - 3, 0), min(int(near.max()) + 4, len(phi))
+        rays = np.array([th])
+        floor = np.interp(rays, boundary.theta, boundary.r) - 0.05 * scale
+        r[j:j + 1], ph[j:j + 1] = envelope.envelope_at(rays, X[lo:hi], Y[lo:hi], period, outline, table,
+                                                       phi[lo:hi], floor=floor, skip=ENVELOPE_SKIP * scale)
+    theta = np.concatenate([boundary.theta, extra])
+    order = np.argsort(theta, kind="stable")
+    target = np.concatenate([space.r_target, np.interp(extra, boundary.theta, space.r_target)])
+    return theta[order], np.concatenate([boundary.r, r])[order], np.concatenate([boundary.phi, ph])[order], \
+        target[order]
 
 
 def run_design(design, progress=None):
     """Run the whole engine on a validated :class:`Design`; returns a :class:`Result`.
 
-    ``progress(fraction, stage)``, when given, is called after each stage.
+    ``progress(fraction, stage)``, when given, is called after each stage. Raises
+    DesignError (one line, naming what to change) for what it cannot vouch for.
     """
     timings = {}
-    stages = ("outline", "family", "envelope", "conjugate", "tooth_space", "fit", "figures")
+    stages = ("outline", "family", "envelope", "tooth_space", "fit", "check", "figures")
     clock = [time.perf_counter()]
 
     def done(stage):
@@ -114,26 +166,52 @@ def run_design(design, progress=None):
     outline = design.outline()
     done("outline")
     wg = wave_generator(design)
+    table = TabulatedPose(wg)
     phi = np.linspace(-np.pi / 2, np.pi / 2, design.steps)
-    X, Y = wg.transform(outline, phi)
+    X, Y = place(outline, table.pose(phi))
     done("family")
-    n = design.rays + 1
-    if design.extraction == "polar":
-        boundary = envelope.polar_boundary(X, Y, design.pitch_angle, n)
-    else:
-        boundary = _cartesian(design, X, Y, n)
+    period = design.pitch_angle
+    skip = ENVELOPE_SKIP * design.module
+    boundary = envelope.polar_boundary(X, Y, period, design.rays + 1, outline, table, phi, skip)
     done("envelope")
-    conj = conjugate_points(outline, TabulatedPose(wg), phi, boundary, design.pitch_angle)
-    done("conjugate")
-    space = tooth_space(design, boundary, outline, wg, band=design.fit_tolerance / 2)
+    built = boundary if design.extraction == "polar" else \
+        boundary._replace(r=_cartesian(design, X, Y, boundary.theta))
+    space = tooth_space(design, built, outline, wg, band=design.fit_tol / 2)
+    if design.extraction != "polar":  # the check holds the curves against the exact envelope
+        space = space._replace(r_target=tooth_space(design, boundary, outline, wg, design.fit_tol / 2).r_target)
     done("tooth_space")
     fits = _fit_all(space, design)
-    chosen = fits[design.fit_method]
-    parts = profile.pieces(space, chosen["left"].curve, chosen["right"].curve, design.pitch_angle)
-    points = profile.sample(parts)
+    parts_of = {m: profile.pieces(space, [r.curve for r in f["left"]], [r.curve for r in f["right"]], period)
+                for m, f in fits.items()}
     done("fit")
-    dev = np.concatenate([chosen["left"].deviation, chosen["right"].deviation])
-    figures = meshing_figures(design, phi, X, Y, boundary, conj, space, points, dev)
+    rays, r_env, phi_env, target = _junction_envelope(parts_of[design.fit_method], boundary, space, X, Y,
+                                                      outline, table, phi, period, design.module)
+    checks = {m: verify.check(design, parts, rays, r_env, phi_env, target, space.flank_range, design.fit_tol)
+              for m, parts in parts_of.items()}
+    chosen = checks[design.fit_method]
+    if not chosen.ok:
+        hint = "choose fit_method bspline" if design.fit_method != "bspline" else \
+            "lower fit_tolerance or raise rays"
+        raise DesignError("fit_method" if design.fit_method != "bspline" else "fit_tolerance",
+                          f"{design.fit_method} fit refused: {chosen.reason}; {hint}")
+    parts = parts_of[design.fit_method]
+    done("check")
+    figures = meshing_figures(design, phi, X, Y, boundary, space, parts, chosen)
+    _refuse_no_mesh(design, figures)
+    points = profile.sample(parts)
     done("figures")
     timings["total"] = sum(timings.values())
-    return Result(design, outline, phi, X, Y, boundary, conj, space, fits, parts, points, figures, timings)
+    return Result(design, outline, phi, X, Y, boundary, space, fits, checks, parts, points, figures, timings)
+
+
+def _refuse_no_mesh(design, figures):
+    """One line for a design whose teeth do not mesh."""
+    depth = figures["meshing_depth"]
+    if depth <= 0:
+        raise DesignError("omega_star", f"the teeth do not mesh: meshing depth {depth * 1e3:.3f} um <= 0 "
+                          "(raise omega_star, or lower tip_clearance)")
+    for name, f in figures["flanks"].items():
+        if not f["working_rays"]:
+            raise DesignError("omega_star", f"the teeth do not mesh: no contact on the {name} flank "
+                              "(the envelope never forms a working flank between the tip circle and the "
+                              "lifted root: change omega_star, the tooth or the clearances)")

@@ -1,4 +1,4 @@
-"""From the raw envelope to the circular-spline tooth space.
+"""From the exact envelope to the circular-spline tooth space.
 
 - Backlash: the flanks move out by a normal offset delta. The boundary polyline is
   offset along its outward normals and its outer boundary taken again with the same
@@ -14,21 +14,38 @@
   major axis, r_root = r_top + c_root m, and the envelope below r_top - c_root m / 2,
   the working flank, is kept exactly.
 - Each flank runs from where the lifted envelope rises above the tip circle to the
-  apex on the tooth-space centre line, where the two flanks meet with a common
-  tangent (the top of the flexspline tip land, lifted).
+  apex, the middle of the top of the lifted envelope, where the two flanks meet.
+- Corners: where the envelope's tangent jumps (two branches of the swept boundary
+  cross, or a tooth corner's path takes over from a flank's envelope) a flank is
+  split, with the corner point found by intersecting the two branches, so that each
+  piece is smooth and is fitted on its own (see :mod:`.fitting`).
+
+The target is kept at every ray of the envelope (``theta``, ``r_target``); the flank
+polylines that the fit sees take every other ray (:data:`FIT_EVERY`), so that the
+rays in between check the fitted curves where they were not fitted.
 """
 from collections import namedtuple
 
 import numpy as np
 
 from .envelope import polar_hits
+from .errors import DesignError
 
 ToothSpace = namedtuple(
     "ToothSpace",
-    "r_tip r_root tip_major tip_minor theta_centre left right theta r_target r_working")
-"""left/right: flank polylines (k, 2) from the tip circle to the apex; theta, r_target:
-the dilated and lifted envelope they sample; r_working: the radius below which the
-flank is the (dilated) envelope itself."""
+    "r_tip r_root tip_major tip_minor theta_centre left right theta r_target r_working flank_range")
+"""left/right: lists of flank polylines (k, 2), each a smooth piece, in order from the
+tip circle to the apex; theta, r_target: the dilated and lifted envelope at every ray;
+r_working: the radius below which the flank is the (dilated) envelope itself;
+flank_range: (theta_left_tip, theta_right_tip), the polar angles where the flanks
+leave the tip circle."""
+
+#: the fit takes every FIT_EVERY-th ray; the others are kept for the check
+FIT_EVERY = 2
+#: a turn of the target polyline by more than this at one place is a corner (rad)
+CORNER_TURN = np.radians(4.0)
+#: ... and by more than this many times as much as the polyline two vertices away
+CORNER_CONTRAST = 5.0
 
 
 def tooth_radius(outline, wg, phi):
@@ -50,8 +67,7 @@ def dilate(theta, r, delta, period):
         return r.copy()
     x, y = r * np.sin(theta), r * np.cos(theta)
     nx, ny = outward_normals(x, y)
-    n = len(theta)
-    hits = polar_hits((x + delta * nx)[None], (y + delta * ny)[None], theta[0], theta[1] - theta[0], n, period)
+    hits = polar_hits((x + delta * nx)[None], (y + delta * ny)[None], theta, period)
     out = hits[0]
     missing = ~np.isfinite(out)
     out[missing] = r[missing] + delta  # ends of the pitch, where the offset curve ends
@@ -59,16 +75,18 @@ def dilate(theta, r, delta, period):
 
 
 def _crossing(theta, r, level, i, step):
-    """Walk from index i by ``step`` until r drops to ``level``; return the crossing point."""
+    """Walk from index i by ``step`` until r drops to ``level``: (last index above,
+    polar angle of the crossing)."""
     j = i
     while 0 <= j + step < len(r) and r[j + step] > level:
         j += step
     k = j + step
     if not 0 <= k < len(r):
-        raise ValueError("the envelope never drops to the tip circle inside the pitch")
+        raise DesignError("tip_clearance", "the tooth space never drops to the tip circle inside one pitch: "
+                          "the flexspline tooth is too wide for this circular-spline pitch (try a smaller "
+                          "omega_star, or a thinner tooth)")
     w = (r[j] - level) / (r[j] - r[k])
-    th = theta[j] + w * (theta[k] - theta[j])
-    return j, np.array([level * np.sin(th), level * np.cos(th)])
+    return j, theta[j] + w * (theta[k] - theta[j])
 
 
 #: height of the lifted band at the top of the envelope, as a fraction of c_root m
@@ -90,12 +108,68 @@ def lift(r, r_top, clearance):
     return r + clearance * u * u * (3 - 2 * u)
 
 
-def _flank(theta, r, r_tip, i_centre, step):
-    """Flank points from the tip-circle crossing to the apex (the centre ray)."""
-    i_tip, tip_pt = _crossing(theta, r, r_tip, i_centre, step)
-    idx = np.arange(i_tip, i_centre - step, -step)
-    body = np.column_stack([r[idx] * np.sin(theta[idx]), r[idx] * np.cos(theta[idx])])
-    return np.vstack([tip_pt, body])
+def polar_points(theta, r):
+    return np.column_stack([r * np.sin(theta), r * np.cos(theta)])
+
+
+def _line_cross(p0, p1, q0, q1):
+    """Intersection of the lines p0 p1 and q0 q1, or None when parallel."""
+    d1, d2 = p1 - p0, q1 - q0
+    den = d1[0] * d2[1] - d1[1] * d2[0]
+    if abs(den) < 1e-300:
+        return None
+    t = ((q0 - p0)[0] * d2[1] - (q0 - p0)[1] * d2[0]) / den
+    return p0 + t * d1
+
+
+def split_at_corners(points, turn=CORNER_TURN, contrast=CORNER_CONTRAST):
+    """Split a polyline at its corners: list of pieces sharing their end points.
+
+    A corner is a vertex where the polyline turns by more than ``turn`` and by more
+    than ``contrast`` times as much as two vertices before and after it (a smooth bend
+    sampled coarsely turns about as much at its neighbours), or a chord whose two
+    ends together turn so (the corner lies inside the chord: the two neighbouring
+    chords are extended to meet there, and that point joins both pieces).
+    """
+    if len(points) < 8:
+        return [points]
+    d = np.diff(points, axis=0)
+    heading = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+    bend = np.abs(np.diff(heading))  # bend[j]: at vertex j + 1
+    padded = np.concatenate([np.zeros(2), bend, np.zeros(2)])
+
+    def quiet(j0, j1, amount):
+        """The bends two places outside vertices j0..j1 are small against ``amount``."""
+        return contrast * max(padded[j0], padded[j1 + 4]) < amount
+
+    cuts = []  # (index of the last point of the piece, corner point or None)
+    j = 1
+    while j < len(bend) - 1:
+        if bend[j] > turn and quiet(j, j, bend[j]):
+            cuts.append((j + 1, None))
+            j += 3
+            continue
+        pair = bend[j] + bend[j + 1]
+        if pair > turn and j + 3 < len(points) and quiet(j, j + 1, pair) and \
+                min(bend[j], bend[j + 1]) > 0.2 * pair:
+            q = _line_cross(points[j], points[j + 1], points[j + 2], points[j + 3])
+            if q is not None and np.hypot(*(q - points[j + 1])) < np.hypot(*(points[j + 2] - points[j + 1])):
+                cuts.append((j + 1, q))
+                j += 4
+                continue
+        j += 1
+    pieces, first, lead = [], 0, None
+    for end, q in cuts:
+        body = points[first:end + 1] if lead is None else np.vstack([lead, points[first:end + 1]])
+        if q is None:
+            pieces.append(body)
+            first, lead = end, None
+        else:
+            pieces.append(np.vstack([body, q]))
+            first, lead = end + 1, q
+    tail = points[first:] if lead is None else np.vstack([lead, points[first:]])
+    pieces.append(tail)
+    return [p for p in pieces if len(p) >= 2]
 
 
 def tooth_space(design, boundary, outline, wg, band=0.0):
@@ -109,20 +183,32 @@ def tooth_space(design, boundary, outline, wg, band=0.0):
     tip_major = tooth_radius(outline, wg, 0.0)
     tip_minor = max(tooth_radius(outline, wg, np.pi / 2), tooth_radius(outline, wg, -np.pi / 2))
     clearance = design.root_clearance * m
-    dilated = dilate(boundary.theta, boundary.r, design.backlash + band, design.pitch_angle)
+    theta = boundary.theta
+    dilated = dilate(theta, boundary.r, design.backlash + band, design.pitch_angle)
     # the tip must clear the flexspline tip at the minor axis and whatever else passes
     # under the middle of the circular-spline tooth (the root lands near the major axis)
     r_tip = max(tip_minor, dilated[0], dilated[-1]) + design.tip_clearance * m
     n = len(dilated)
     mid = slice(n // 4, n - n // 4)
-    top = np.flatnonzero(dilated[mid] >= dilated[mid].max() - 1e-7)
+    top = np.flatnonzero(dilated[mid] >= dilated[mid].max() - 1e-6 * m)
     i_centre = n // 4 + int(round(0.5 * (top[0] + top[-1])))  # middle of the top land
+    i_centre -= i_centre % FIT_EVERY  # on a ray the fit sees
     r_top = dilated[i_centre]
     r_target = lift(dilated, max(r_top, tip_major + design.backlash + band), clearance)
     r_root = r_target[i_centre]
-    if r_target[i_centre] <= r_tip:
-        raise ValueError("the envelope stays below the tip circle: no meshing")
-    left = _flank(boundary.theta, r_target, r_tip, i_centre, -1)
-    right = _flank(boundary.theta, r_target, r_tip, i_centre, +1)
-    return ToothSpace(r_tip, r_root, tip_major, tip_minor, boundary.theta[i_centre], left, right,
-                      boundary.theta, r_target, r_root - (1 + LIFT_BAND) * clearance)
+    if r_root <= r_tip:
+        raise DesignError("tip_clearance", f"the tooth space is {(r_tip - r_root) * 1e3:.3f} um shallower than "
+                          "the tip circle: the teeth do not mesh (raise omega_star, or lower tip_clearance)")
+    flanks = {}
+    ends = {}
+    for side, step in (("left", -1), ("right", +1)):
+        j, th_tip = _crossing(theta, r_target, r_tip, i_centre, step)
+        # fitted rays: every FIT_EVERY-th, from the first one past the tip circle to the apex
+        idx = np.arange(i_centre, j + step, step)
+        idx = idx[(idx % FIT_EVERY == 0)]
+        pts = np.vstack([polar_points(np.array([th_tip]), np.array([r_tip])),
+                         polar_points(theta[idx[::-1]], r_target[idx[::-1]])])
+        flanks[side] = split_at_corners(pts)
+        ends[side] = th_tip
+    return ToothSpace(r_tip, r_root, tip_major, tip_minor, theta[i_centre], flanks["left"], flanks["right"],
+                      theta, r_target, r_root - (1 + LIFT_BAND) * clearance, (ends["left"], ends["right"]))

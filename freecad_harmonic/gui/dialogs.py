@@ -16,7 +16,7 @@ from .plotwidget import PlotWidget
 
 
 class EnvelopeWindow(QtGui.QDialog):
-    """The seed's picture and the fit deviation, zoomable, exportable (modeless)."""
+    """The envelope-simulation picture and the fit deviation, zoomable, exportable (modeless)."""
 
     def __init__(self, obj, parent=None):
         super().__init__(parent or Gui.getMainWindow())
@@ -46,7 +46,7 @@ class EnvelopeWindow(QtGui.QDialog):
 
 
 class OmegaStudyDialog(QtGui.QDialog):
-    """Run the design at several omega*: the seed's table with measured numbers, a
+    """Run the design at several omega*: the classic omega* comparison with measured numbers, a
     combined figure and a verdict per row; CSV and PNG export."""
 
     def __init__(self, obj, parent=None):

@@ -1,6 +1,7 @@
 """Write the engine's results: envelope.csv, profile.csv, report.json, sweep tables."""
 import csv
 import json
+import math
 import os
 
 import numpy as np
@@ -11,18 +12,39 @@ def write_points(path, points):
     np.savetxt(path, points, delimiter=",", header="x,y", comments="", fmt="%.9f")
 
 
-def write_json(path, data):
-    with open(path, "w") as fh:
-        json.dump(data, fh, indent=2, default=_plain)
-        fh.write("\n")
-
-
-def _plain(value):
-    if isinstance(value, np.generic):
-        return value.item()
+def strict(value):
+    """``value`` made strict JSON: numpy scalars and arrays to Python, and every NaN or
+    infinity to null with ``<key>_null`` beside it saying why (JSON has no NaN)."""
+    if isinstance(value, dict):
+        out = {}
+        for key, v in value.items():
+            v = strict(v)
+            out[key] = v
+            if v is None and _non_finite(value[key]):
+                out[f"{key}_null"] = f"not a finite number ({value[key]!r})"
+        return out
+    if isinstance(value, (list, tuple)):
+        return [strict(v) for v in value]
     if isinstance(value, np.ndarray):
-        return value.tolist()
-    raise TypeError(type(value))
+        return strict(value.tolist())
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _non_finite(value):
+    try:
+        return not math.isfinite(float(value))
+    except (TypeError, ValueError):
+        return False
+
+
+def write_json(path, data):
+    text = json.dumps(strict(data), indent=2, allow_nan=False)
+    with open(path, "w") as fh:
+        fh.write(text + "\n")
 
 
 def write_envelope_outputs(result, out_dir):

@@ -2,8 +2,8 @@
 it on a Qt canvas); each ``*_figure`` draws on a new Figure and saves it. No pyplot:
 files render with Agg and no display is needed.
 
-- :func:`envelope_figure`: the seed's picture: the family of tooth positions, the
-  envelope, the contributing conjugate points coloured by wave-generator angle, the
+- :func:`envelope_figure`: the envelope-simulation picture: the family of tooth
+  positions, the envelope, the contact points coloured by the wave-generator angle that forms them, the
   final profile with its tip and root circles; left the whole tooth space, right a
   zoom on the right working flank.
 - :func:`deviation_figure`: the signed deviation of each fit along each flank.
@@ -12,7 +12,11 @@ All plot coordinates are mm relative to the pitch circle of the circular spline.
 """
 import numpy as np
 from matplotlib import colormaps
+from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
+
+from ..core.figures import working_rays
+from ..core.fitting import check_parameters, chord_parameter
 
 FAMILY_CURVES = 90
 
@@ -22,19 +26,28 @@ def _frame(result):
     return result.design.r_g
 
 
+def contact_points(result, every=8):
+    """Envelope points of the working flanks (every ``every``-th ray) and the
+    wave-generator angle (deg) that forms each: the points of contact."""
+    left, right = working_rays(result.boundary, result.space)
+    sel = np.flatnonzero(left | right)[::every]
+    env = result.envelope_points()[sel]
+    return env, np.degrees(result.boundary.phi[sel])
+
+
 def _draw_space(ax, result, zoom=None, curves=FAMILY_CURVES):
     y0 = _frame(result)
-    d, sp, c = result.design, result.space, result.conjugate
+    d, sp = result.design, result.space
     every = max(1, len(result.phi) // curves)
-    for k in range(0, len(result.phi), every):
-        ax.plot(result.X[k], result.Y[k] - y0, color="0.78", lw=0.35, zorder=1)
+    family = [np.column_stack([result.X[k], result.Y[k] - y0]) for k in range(0, len(result.phi), every)]
+    ax.add_collection(LineCollection(family, colors="0.78", linewidths=0.35, zorder=1))
     env = result.envelope_points()
-    ax.plot(env[:, 0], env[:, 1] - y0, color="k", lw=1.1, label="envelope (polar boundary)", zorder=3)
+    ax.plot(env[:, 0], env[:, 1] - y0, color="k", lw=1.1, label="envelope (exact polar boundary)", zorder=3)
     ax.plot(result.profile[:, 0], result.profile[:, 1] - y0, color="tab:red", lw=1.0, ls="--",
             label=f"circular-spline profile ({d.fit_method})", zorder=4)
-    sel = c.contributing & (np.hypot(c.x, c.y) > sp.r_tip)
-    sc = ax.scatter(c.x[sel], c.y[sel] - y0, c=np.degrees(c.phi[sel]), s=6, cmap="viridis", zorder=5,
-                    label="conjugate points (contact)")
+    pts, angle = contact_points(result)
+    sc = ax.scatter(pts[:, 0], pts[:, 1] - y0, c=angle, s=6, cmap="viridis", zorder=5,
+                    label="contact points (forming angle)")
     th = np.linspace(-d.pitch_angle / 2, d.pitch_angle / 2, 200)
     for radius, name in ((sp.r_tip, "tip circle"), (sp.r_root, "root circle")):
         ax.plot(radius * np.sin(th), radius * np.cos(th) - y0, color="tab:blue", lw=0.6, ls=":")
@@ -77,7 +90,7 @@ def draw_envelope(fig, result):
     ax0.legend(loc="lower center", fontsize=7, framealpha=0.9)
     ax0.set_title(f"{d.tooth['form']} tooth, m = {d.module:g} mm, Z_F = {d.z_flex}, Z_R = {d.z_circular}, "
                   f"omega* = {d.omega_star:g}, {d.wave_generator}", fontsize=9)
-    right = sp.right
+    right = np.vstack(sp.right)
     xs, ys = right[:, 0], right[:, 1] - y0
     pad = 0.15 * (ys.max() - ys.min())
     _draw_space(ax1, result, zoom=((xs.min() - pad, xs.max() + pad), (ys.min() - pad, ys.max() + pad)))
@@ -102,25 +115,42 @@ def draw_preview(fig, result):
     fig.tight_layout()
 
 
+def _along(pieces, results):
+    """(arc length, deviation) of fits along a flank, piece after piece; a fit of the
+    whole flank (the comparison methods) is one piece of the joined polyline."""
+    if len(results) == 1 and len(pieces) > 1:
+        pieces = [np.vstack([pieces[0]] + [p[1:] for p in pieces[1:]])]
+    xs, ys, start = [], [], 0.0
+    for pts, res in zip(pieces, results):
+        length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+        u = check_parameters(chord_parameter(pts))
+        xs.append(start + u * length)
+        ys.append(res.deviation)
+        start += length
+    return np.concatenate(xs), np.concatenate(ys)
+
+
 def draw_deviation(fig, result):
     d = result.design
     axes = fig.subplots(1, 2, sharey=True)
+    band = d.fit_tol / 2 * 1e3
     for ax, side in zip(axes, ("left", "right")):
         for method, fits in result.fits.items():
-            r = fits[side]
-            pts = getattr(result.space, side)
-            s = np.concatenate([[0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
-            ax.plot(s, r.deviation * 1e3, lw=1, label=f"{method}: max {r.max_dev * 1e3:.3f} um, "
-                    f"{len(r.curve.poles)} poles")
-        band = d.fit_tolerance / 2 * 1e3
+            res = fits[side]
+            s, dev = _along(getattr(result.space, side), res)
+            poles = sum(len(r.curve.poles) for r in res)
+            worst = max(r.max_dev for r in res)
+            dev_text = f"max {worst * 1e3:.3f} um" if np.isfinite(worst) else "leaves its flank"
+            label = f"{method}: {dev_text}, {poles} poles, {len(res)} piece(s)"
+            ax.plot(s, np.clip(dev, -1e3, 1e3) * 1e3, lw=1, label=label)
         ax.axhline(band, color="k", lw=0.6, ls=":")
         ax.axhline(-band, color="k", lw=0.6, ls=":")
-        ax.set_title(f"{side} flank (tip -> apex); dotted: +-{band:g} um about the band centre", fontsize=9)
+        ax.set_title(f"{side} flank (tip -> apex); dotted: +-{band:.3g} um about the band centre", fontsize=9)
         ax.set_xlabel("arc length along the flank [mm]")
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("deviation from the target [um]")
-    lim = max(3 * d.fit_tolerance / 2 * 1e3, 1.0)
+    lim = 3 * band
     axes[0].set_ylim(-lim, lim)
     fig.tight_layout()
 
@@ -143,7 +173,7 @@ def draw_omega(fig, results, rows):
     ax1.plot(om, [r["max_meshing_out_gap"] * 1e3 for r in rows], "s-", label="largest meshing-out gap [um]")
     ax1.set_xlabel("omega*")
     ax1.set_ylabel("um")
-    ax1.axvspan(0.8, 1.2, color="tab:green", alpha=0.08, label="seed's window")
+    ax1.axvspan(0.8, 1.2, color="tab:green", alpha=0.08, label="recommended window")
     ax2 = ax1.twinx()
     ax2.plot(om, [r["teeth_in_contact"] for r in rows], "^-", color="tab:red", label="tooth pairs in contact")
     ax2.set_ylabel("tooth pairs in contact (per flank)")

@@ -1,69 +1,119 @@
-"""The envelope against independent results: symmetry, convergence, a brute-force
-second method, the Cartesian extraction, and the rack limit of Ishikawa's S-tooth."""
+"""The envelope against independent results: a brute force over thousands of
+positions, the position that forms each ray, symmetry, convergence, the Cartesian
+extraction, and the rack limit of Ishikawa's S-tooth."""
 import numpy as np
 import pytest
 
 from freecad_harmonic.core import Design, run_design
+from freecad_harmonic.core.envelope import polar_boundary
 from freecad_harmonic.core.kinematics import wave_generator
-from freecad_harmonic.core.teeth.s_tooth import rack_addendum
+from freecad_harmonic.core.verify import PENETRATION
+
+from . import brute
+
+STRAIGHT = [[-0.30, -0.18], [-0.20, -0.18], [-0.09, 0.16], [0.09, 0.16], [0.20, -0.18], [0.30, -0.18]]
 
 
-@pytest.fixture(scope="module")
-def default():
-    return run_design(Design())
+def liu_flat_top():
+    """Liu's double-arc tooth (Machines 2025) with a flat, sharp-cornered tip land,
+    as the points a user would paste: m 0.5, Z 100/102, e = ds + hf = 0.725 mm."""
+    d = Design.from_dict({"module": 0.5, "z_flex": 100, "z_circular": 102, "neutral_offset": 0.725,
+                          "tooth": {"form": "double_arc", "tip_fillet": 0.0}})
+    return d.outline().tolist()
 
 
-def test_symmetric_tooth_gives_symmetric_space(default):
-    b = default.boundary
-    assert np.allclose(b.theta, -b.theta[::-1], atol=1e-15)
-    assert np.max(np.abs(b.r - b.r[::-1])) < 1e-7  # 0.1 um
-    prof = default.profile
-    th = np.arctan2(prof[:, 0], prof[:, 1])
-    r = np.hypot(*prof.T)
-    assert np.max(np.abs(np.interp(-th, th, r) - r)) < 1e-7
+CASES = {
+    "straight 20 deg, sharp": {"tooth": {"form": "custom", "points": STRAIGHT}},
+    "asymmetric trapezoid 15/25": {
+        "module": 0.375, "z_flex": 160, "z_circular": 162, "omega_star": 0.9, "neutral_offset": 0.5,
+        "tooth": {"form": "custom", "points": brute.trapezoid(0.375, 160, 0.5, 15, 25)}},
+    "Liu flat top as points": {"module": 0.5, "z_flex": 100, "z_circular": 102, "wave_generator": "cosine",
+                               "neutral_offset": 0.725, "tooth": {"form": "custom", "points": liu_flat_top()}},
+    "double arc (default)": {},
+    "involute m 10": {"module": 10, "tooth": {"form": "involute"}},
+    "S-tooth m 20": {"module": 20, "tooth": {"form": "s_tooth"}},
+    "trapezoid m 9.8": {"module": 9.8, "tooth": {"form": "custom", "points": brute.trapezoid(9.8, 200)}},
+    "double arc m 50": {"module": 50},
+    "involute m 0.05, Z 3000": {"module": 0.05, "z_flex": 3000, "z_circular": 3002, "tooth": {"form": "involute"}},
+    "S-tooth Z 20": {"z_flex": 20, "z_circular": 22, "tooth": {"form": "s_tooth"}},
+}
 
 
-def test_halving_the_step_changes_far_less_than_the_fit_tolerance(default):
-    fine = run_design(Design(steps=2 * Design().steps - 1))
-    change = np.max(np.abs(fine.boundary.r - default.boundary.r))
-    assert change < 0.1 * Design().fit_tolerance
+@pytest.fixture(scope="module", params=list(CASES))
+def case(request):
+    return run_design(Design.from_dict(CASES[request.param]))
 
 
-def _brute_force_radius(outline, wg, phi, theta, period):
-    """Second method: every segment of every position, one ray at a time, in loops."""
-    best = -np.inf
-    for p in phi:
-        X, Y = wg.transform(outline, np.array([p]))
-        for shift in (-period, 0.0, period):
-            ang = theta - shift
-            u = np.array([np.sin(ang), np.cos(ang)])
-            for i in range(X.shape[1] - 1):
-                a = np.array([X[0, i], Y[0, i]])
-                d = np.array([X[0, i + 1], Y[0, i + 1]]) - a
-                den = u[0] * d[1] - u[1] * d[0]
-                if den == 0:
-                    continue
-                r = (a[0] * d[1] - a[1] * d[0]) / den
-                q = r * u - a
-                s = q @ d / (d @ d)
-                if 0 <= s <= 1 and r > 0:
-                    best = max(best, r)
-    return best
+def test_envelope_is_exact_against_brute_force(case):
+    """Never below a position the brute force samples (nothing swept is missed), and
+    not above it by more than 2.5e-4 m (0.05 um at m = 0.2), the brute force's own step
+    included."""
+    lo, hi = brute.envelope_error(case)
+    m = case.design.module
+    assert lo > -1e-5 * m, f"engine below a sampled position by {-lo / m:.2e} m"
+    assert hi < PENETRATION * m, f"engine above the brute force by {hi / m:.2e} m"
 
 
-@pytest.mark.parametrize("model,offset", [("ellipse", 0.0), ("cosine", 0.0), ("ellipse", 0.3), ("cosine", 0.3)])
-def test_custom_outline_matches_brute_force(model, offset):
-    pts = [[-0.3, -0.2], [-0.2, -0.2], [-0.12, -0.05], [-0.06, 0.12], [0.0, 0.14],
-           [0.06, 0.12], [0.12, -0.05], [0.2, -0.2], [0.3, -0.2]]
-    pts = (np.array(pts) + [0, offset]).tolist()
-    d = Design.from_dict({"wave_generator": model, "neutral_offset": offset, "steps": 91, "rays": 1000,
-                          "tooth": {"form": "custom", "points": pts}})
+def test_each_ray_is_reached_by_a_real_position(case):
+    """An upper bound: the engine's radius is reached by the tooth at the engine's
+    forming angle (exact pose, plain loop)."""
+    assert brute.achieved(case) < 1e-6 * case.design.module
+
+
+def test_no_penetration_of_the_written_profile(case):
+    assert brute.penetration(case) < PENETRATION * case.design.module
+
+
+def test_sampled_maximum_misses_a_corner_and_the_refined_one_does_not():
+    """The sampled family alone is first-order wrong at a sharp corner (what the
+    refinement exists for): the refined boundary lies above it, by more than the limit."""
+    d = Design.from_dict(CASES["straight 20 deg, sharp"])
     res = run_design(d)
     wg = wave_generator(d)
-    for i in (0, 180, 333, 400, 500, 620, 800, 1000):
-        theta = res.boundary.theta[i]
-        assert res.boundary.r[i] == pytest.approx(
-            _brute_force_radius(np.array(pts), wg, res.phi, theta, d.pitch_angle), abs=1e-10)
+    X, Y = wg.transform(res.outline, res.phi)
+    sampled = polar_boundary(X, Y, d.pitch_angle, d.rays + 1)
+    assert np.max(res.boundary.r - sampled.r) > 10 * PENETRATION * d.module
+    assert np.min(res.boundary.r - sampled.r) > -1e-12
+
+
+def test_symmetric_tooth_gives_symmetric_space():
+    res = run_design(Design())
+    b = res.boundary
+    assert np.allclose(b.theta, -b.theta[::-1], atol=1e-15)
+    assert np.max(np.abs(b.r - b.r[::-1])) < 1e-6 * res.design.module
+    prof = res.profile
+    th = np.arctan2(prof[:, 0], prof[:, 1])
+    r = np.hypot(*prof.T)
+    assert np.max(np.abs(np.interp(-th, th, r) - r)) < 1e-6 * res.design.module
+
+
+@pytest.mark.parametrize("name", ["straight 20 deg, sharp", "double arc (default)"])
+def test_halving_the_step_changes_almost_nothing(name):
+    """With the maximum over continuous phi the sampled step only brackets the search."""
+    d = Design.from_dict(CASES[name])
+    coarse, fine = run_design(d), run_design(d.replace(steps=2 * d.steps - 1))
+    assert np.max(np.abs(fine.boundary.r - coarse.boundary.r)) < 2.5e-5 * d.module
+
+
+def test_scale_invariance_from_m_005_to_50():
+    """Everything is in proportion to the module: the same design at m = 0.05 and
+    m = 50 gives the same boundary in units of m (relative accuracy is scale-free)."""
+    small, large = (run_design(Design.from_dict({"module": m, "tooth": {"form": "custom", "points": (
+        np.array(STRAIGHT) * m / 0.2).tolist()}})) for m in (0.05, 50))
+    assert np.max(np.abs(small.boundary.r / 0.05 - large.boundary.r / 50)) < 1e-6
+
+
+def test_cartesian_extraction_lies_on_the_polar_boundary():
+    """The classic max-Y-per-X points (exact segment intersections, sampled positions)
+    lie on or inside the exact polar boundary, close to it."""
+    from freecad_harmonic.core.envelope import cartesian_boundary
+    res = run_design(Design())
+    d = res.design
+    x, y, _ = cartesian_boundary(res.X, res.Y, d.pitch_angle, 1501, 0.3)
+    th, r = np.arctan2(x, y), np.hypot(x, y)
+    gap = r - np.interp(th, res.boundary.theta, res.boundary.r)
+    assert gap.max() < 1e-4 * d.module  # the polar polyline's chord on steep flanks
+    assert np.median(gap) > -1e-4 * d.module
 
 
 def distance_to_polyline(points, line):
@@ -77,23 +127,12 @@ def distance_to_polyline(points, line):
     return np.array(out)
 
 
-def test_cartesian_extraction_lies_on_the_polar_boundary(default):
-    """The seed's max-Y-per-X points (exact segment intersections) lie on the polar
-    boundary: both are samples of one curve, by different families of lines."""
-    from freecad_harmonic.core.envelope import cartesian_boundary
-    d = default.design
-    x, y, _ = cartesian_boundary(default.X, default.Y, d.pitch_angle, 1501, 0.3)
-    gap = distance_to_polyline(np.column_stack([x, y]), default.envelope_points())
-    assert np.median(gap) < 1e-9
-    assert np.max(gap) < 0.1e-3  # corners of the boundary are cut by both samplings
-
-
 def test_rack_limit_reproduces_ishikawa_addendum():
     """Z -> infinity (mu -> 0), omega* = 1, cosine model: sweeping Ishikawa's flexspline
     addendum along the rack locus gives the circular-spline addendum Q exactly."""
     m, z = 0.2, 20000
     d = Design.from_dict({"module": m, "z_flex": z, "z_circular": z + 2, "wave_generator": "cosine",
-                          "steps": 1441, "rays": 20000, "tooth": {"form": "s_tooth"}})
+                          "steps": 721, "rays": 20000, "tooth": {"form": "s_tooth"}})
     res = run_design(d)
     eta = np.linspace(0.05, 3.0, 60)
     n = 1

@@ -26,8 +26,13 @@ FORMS = {
     "custom": custom,
 }
 
-#: what a tooth form needs to know of the design (lengths in mm)
-ToothContext = namedtuple("ToothContext", "module z_flex z_circular r_f r_m e")
+#: what a tooth form needs to know of the design (lengths in mm); tol: the chord
+#: error allowed where a smooth curve is sampled (SAMPLING m)
+ToothContext = namedtuple("ToothContext", "module z_flex z_circular r_f r_m e tol")
+
+#: chord error of the sampled outlines, in multiples of m: 5e-5 m = 0.01 um at
+#: m = 0.2, far below the fit tolerance (m / 400), so the polyline is the curve
+SAMPLING = 5e-5
 
 
 def build_outline(ctx, form, params):

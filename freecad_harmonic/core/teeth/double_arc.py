@@ -104,17 +104,18 @@ def build(ctx, p):
         raise DesignError("tooth.dedendum", f"{p['dedendum']:g} too deep: the concave arcs of neighbouring "
                          "teeth meet above the root circle")
 
-    tip = flex_arc(r_tip, 0.0, flex_angle(tip_pt, r_m)[0], r_m)
+    tol = ctx.tol
+    tip = flex_arc(r_tip, 0.0, flex_angle(tip_pt, r_m)[0], r_m, tol)
     a_tip, a_t1 = _angle(tip_pt - o1), _angle(t1 - o1)
-    convex = arc(o1, r1, a_tip, a_t1)
-    tip, convex = round_corner(tip, convex, p["tip_fillet"], m, -1, "tooth.tip_fillet", "on the tip land")
+    convex = arc(o1, r1, a_tip, a_t1, tol)
+    tip, convex = round_corner(tip, convex, p["tip_fillet"], m, -1, "tooth.tip_fillet", "on the tip land", tol)
     a_t2, a_root = _angle(t2 - o2), _angle(root_pt - o2)
     if a_root < a_t2:
         a_root += 2 * np.pi
-    concave = arc(o2, r2, a_t2, a_root)
-    root = flex_arc(r_root, t_root, half, r_m)
+    concave = arc(o2, r2, a_t2, a_root, tol)
+    root = flex_arc(r_root, t_root, half, r_m, tol)
     lower = join(np.vstack([t1, t2]), concave)
     lower, root = round_corner(lower, root, p["root_fillet"], m, +1, "tooth.root_fillet",
-                               "between the concave arc and the root land")
+                               "between the concave arc and the root land", tol)
     right = join(tip, convex, lower, root)
     return mirror_half(right)

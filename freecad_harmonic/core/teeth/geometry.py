@@ -7,15 +7,10 @@ measured clockwise from +y about that centre, so ``x = R sin t``.
 """
 import numpy as np
 
-#: chord error allowed when a smooth curve is sampled (mm): 0.01 um, far below
-#: the 0.5 um fit tolerance, so the polyline is the curve for every purpose here.
-SAMPLING_TOLERANCE = 1e-5
-
-
-def sample_curve(f, t0, t1, tol=SAMPLING_TOLERANCE, n0=16, max_depth=14):
+def sample_curve(f, t0, t1, tol, n0=16, max_depth=14):
     """Sample the parametric curve ``f(t) -> (n, 2)`` on [t0, t1] adaptively.
 
-    Segments are split until the curve's midpoint lies within ``tol`` of the chord.
+    Segments are split until the curve's midpoint lies within ``tol`` (mm) of the chord.
     Returns the points in order of t, ends included.
     """
     t = np.linspace(t0, t1, n0 + 1)
@@ -37,7 +32,7 @@ def sample_curve(f, t0, t1, tol=SAMPLING_TOLERANCE, n0=16, max_depth=14):
     return f(t)
 
 
-def arc(center, radius, a0, a1, tol=SAMPLING_TOLERANCE):
+def arc(center, radius, a0, a1, tol):
     """Circular arc about ``center`` from math angle a0 to a1 (rad, counter-clockwise from +x)."""
     cx, cy = center
     n = max(2, int(np.ceil(abs(a1 - a0) / (2.0 * np.arccos(max(0.0, 1.0 - tol / radius))))) + 1)
@@ -50,7 +45,7 @@ def flex_polar(radius, t, r_m):
     return np.column_stack([radius * np.sin(t), radius * np.cos(t) - r_m])
 
 
-def flex_arc(radius, t0, t1, r_m, tol=SAMPLING_TOLERANCE):
+def flex_arc(radius, t0, t1, r_m, tol):
     """Arc of the flexspline circle of ``radius`` between clockwise angles t0 and t1."""
     return arc((0.0, -r_m), radius, np.pi / 2 - t0, np.pi / 2 - t1, tol)
 
@@ -130,7 +125,7 @@ def self_intersections(p):
     return [(int(u), int(v)) for u, v in zip(i, j)]
 
 
-def fillet(p, q, radius, side):
+def fillet(p, q, radius, side, tol):
     """Round the corner where polyline ``p`` ends and polyline ``q`` starts.
 
     The fillet circle of ``radius`` lies on the ``side`` (+1 left, -1 right of the
@@ -151,11 +146,11 @@ def fillet(p, q, radius, side):
     a1 = np.arctan2(*(tb - c)[::-1])
     # sweep the short way round, in the sense that keeps the arc on the corner
     da = (a1 - a0 + np.pi) % (2 * np.pi) - np.pi
-    rounded = arc(c, radius, a0, a0 + da)
+    rounded = arc(c, radius, a0, a0 + da, tol)
     return join(p[: i + 1], ta[None]), rounded, join(tb[None], q[j + 1:])
 
 
-def round_corner(p, q, coefficient, module, side, parameter, where):
+def round_corner(p, q, coefficient, module, side, parameter, where, tol):
     """Fillet of radius ``coefficient`` x module between p's end and q's start (none
     when the coefficient is 0); returns (p with the arc appended, q trimmed).
     A fillet that does not fit raises DesignError naming ``parameter``."""
@@ -164,7 +159,7 @@ def round_corner(p, q, coefficient, module, side, parameter, where):
     if coefficient <= 0:
         return p, q
     try:
-        p, arc_pts, q = fillet(p, q, coefficient * module, side)
+        p, arc_pts, q = fillet(p, q, coefficient * module, side, tol)
     except ValueError:
         raise DesignError(parameter, f"{coefficient:g} does not fit {where}") from None
     return join(p, arc_pts), q

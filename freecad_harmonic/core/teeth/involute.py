@@ -42,17 +42,18 @@ def build(ctx, p):
     if theta(r_a) <= 0:
         raise DesignError("tooth.addendum", "too large: the involute tooth is pointed below the tip circle "
                          f"(allowed: tip radius below {r_a:.4f} mm)")
-    tip = flex_arc(r_a, 0.0, theta(r_a), ctx.r_m)
+    tol = ctx.tol
+    tip = flex_arc(r_a, 0.0, theta(r_a), ctx.r_m, tol)
     r_low = max(r_b, r_root)
-    flank = sample_curve(lambda rr: flex_polar(rr, theta(rr), ctx.r_m), r_a, r_low)
-    tip, flank = round_corner(tip, flank, p["tip_fillet"], m, -1, "tooth.tip_fillet", "on the tip land")
+    flank = sample_curve(lambda rr: flex_polar(rr, theta(rr), ctx.r_m), r_a, r_low, tol)
+    tip, flank = round_corner(tip, flank, p["tip_fillet"], m, -1, "tooth.tip_fillet", "on the tip land", tol)
     if r_b > r_root:
         flank = join(flank, flex_polar(np.array([r_b, r_root]), np.full(2, theta(r_b)), ctx.r_m))
     t_end = theta(r_low)
     if t_end >= half:
         raise DesignError("tooth.dedendum", "too deep: the flanks of neighbouring teeth meet above the root circle")
-    root = flex_arc(r_root, t_end, half, ctx.r_m)
+    root = flex_arc(r_root, t_end, half, ctx.r_m, tol)
     flank, root = round_corner(flank, root, p["root_fillet"], m, +1, "tooth.root_fillet",
-                               "between flank and root land")
+                               "between flank and root land", tol)
     right = join(tip, flank, root)
     return mirror_half(right)

@@ -44,6 +44,6 @@ def build(ctx, p):
     def wrap(q):
         return flex_polar(ctx.r_f + q[:, 1], q[:, 0] / ctx.r_f, ctx.r_m)
 
-    addendum = sample_curve(lambda eta: wrap(rack_addendum(eta, m, n, w_s)), np.pi, 0.0)
-    dedendum = sample_curve(lambda eta: wrap(2 * pitch_pt - rack_addendum(eta, m, n, w_s)), 0.0, np.pi)
+    addendum = sample_curve(lambda eta: wrap(rack_addendum(eta, m, n, w_s)), np.pi, 0.0, ctx.tol)
+    dedendum = sample_curve(lambda eta: wrap(2 * pitch_pt - rack_addendum(eta, m, n, w_s)), 0.0, np.pi, ctx.tol)
     return mirror_half(join(addendum, dedendum))

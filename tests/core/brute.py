@@ -1,0 +1,141 @@
+"""An independent brute force of the swept boundary, for the tests.
+
+Nothing of the engine's envelope code is used: the tooth is placed with the wave
+generator's exact pose (no table) at a uniform grid of thousands of wave-generator
+angles, every placed segment is intersected exactly with every ray by plain
+broadcasting, and the largest radius is kept. A uniform grid can only miss the
+boundary between its angles, so the brute force is a *lower bound* of the exact
+boundary (to within its step, about 1e-4 m for a sharp corner at 40 001 angles):
+the engine may lie above it by that much, never below it.
+"""
+import numpy as np
+
+from freecad_harmonic.core.kinematics import wave_generator
+
+
+def tooth_in_cs_frame(outline, wg, phi):
+    """X, Y (p, v) of the outline at wave-generator angles phi (exact pose)."""
+    pose = wg.pose(np.asarray(phi, float))
+    c, s = np.cos(pose.psi)[:, None], np.sin(pose.psi)[:, None]
+    x, y = outline[None, :, 0], outline[None, :, 1]
+    return (x * c + y * s + (pose.rho * np.sin(pose.gamma))[:, None],
+            -x * s + y * c + (pose.rho * np.cos(pose.gamma))[:, None])
+
+
+def envelope(outline, wg, rays, period, n_phi, budget=4e6):
+    """Largest radius on each ray over n_phi uniform angles in [-90, 90] deg and the
+    three copies (this tooth space and its neighbours)."""
+    rays = np.asarray(rays, float)
+    phi_all = np.linspace(-np.pi / 2, np.pi / 2, n_phi)
+    best = np.full(len(rays), -np.inf)
+    chunk = max(1, int(budget // (len(rays) * len(outline))))
+    for start in range(0, n_phi, chunk):
+        X, Y = tooth_in_cs_frame(outline, wg, phi_all[start:start + chunk])
+        ax, ay = X[None, :, :-1], Y[None, :, :-1]
+        dx, dy = X[None, :, 1:] - ax, Y[None, :, 1:] - ay
+        for copy in (-1, 0, 1):
+            ang = rays - copy * period
+            ux, uy = np.sin(ang)[:, None, None], np.cos(ang)[:, None, None]
+            den = ux * dy - uy * dx
+            with np.errstate(divide="ignore", invalid="ignore"):
+                r = (ax * dy - ay * dx) / den
+                t = (ax * uy - ay * ux) / den
+            r = np.where((den != 0) & (t >= 0) & (t <= 1) & (r > 0), r, -np.inf)
+            best = np.maximum(best, r.max(axis=(1, 2)))
+    return best
+
+
+def angles_for(outline):
+    """Enough angles for the brute force: sharp polygons (few vertices) need many,
+    finely sampled smooth outlines converge to second order with fewer."""
+    return 40001 if len(outline) < 60 else 2001
+
+
+def profile_radius(result, rays):
+    """Radius of the engine's written profile (profile.csv) on each ray."""
+    prof = result.profile
+    return np.interp(rays, np.arctan2(prof[:, 0], prof[:, 1]), np.hypot(*prof.T))
+
+
+def check_rays(result, count=96, seed=0):
+    """Rays over the flanks (where the clearance is small), the profile's junctions
+    and the engine's own worst ray, in polar order."""
+    sp = result.space
+    rng = np.random.default_rng(seed)
+    lo, hi = sp.flank_range
+    rays = [rng.uniform(lo, hi, count), rng.uniform(-result.design.pitch_angle / 2,
+                                                    result.design.pitch_angle / 2, count // 4)]
+    from freecad_harmonic.core.profile import junctions
+    rays.append(junctions(result.pieces))
+    rays.append([result.figures["min_clearance_theta_deg"] * np.pi / 180])
+    period = result.design.pitch_angle
+    out = np.clip(np.concatenate(rays), -period / 2, period / 2)
+    return np.sort(out)
+
+
+def penetration(result, count=96, seed=0):
+    """Largest radial penetration (mm) of the brute-force boundary into profile.csv
+    (a lower bound of the true penetration: positive means interference)."""
+    d = result.design
+    rays = check_rays(result, count, seed)
+    env = envelope(result.outline, wave_generator(d), rays, d.pitch_angle, angles_for(result.outline))
+    return float(np.max(env - profile_radius(result, rays)))
+
+
+def envelope_error(result, count=64, seed=1):
+    """(lowest, highest) of engine envelope minus brute force on a sample of the
+    engine's rays (mm)."""
+    d = result.design
+    rng = np.random.default_rng(seed)
+    idx = np.sort(rng.choice(len(result.boundary.theta), count, replace=False))
+    env = envelope(result.outline, wave_generator(d), result.boundary.theta[idx], d.pitch_angle,
+                   angles_for(result.outline))
+    diff = result.boundary.r[idx] - env
+    return float(diff.min()), float(diff.max())
+
+
+def achieved(result, count=48, seed=2):
+    """Largest |engine radius - radius the tooth really reaches on that ray at the
+    engine's forming angle| (mm): the engine's boundary is reached by a real position."""
+    d = result.design
+    rng = np.random.default_rng(seed)
+    idx = np.sort(rng.choice(len(result.boundary.theta), count, replace=False))
+    wg = wave_generator(d)
+    worst = 0.0
+    for i in idx:
+        r = envelope_at_angle(result.outline, wg, result.boundary.theta[i], result.boundary.phi[i],
+                              d.pitch_angle)
+        worst = max(worst, abs(r - result.boundary.r[i]))
+    return worst
+
+
+def envelope_at_angle(outline, wg, ray, phi, period):
+    """Largest radius on one ray of the tooth at one wave-generator angle (exact pose)."""
+    X, Y = tooth_in_cs_frame(outline, wg, [phi])
+    a = np.column_stack([X[0, :-1], Y[0, :-1]])
+    d = np.column_stack([X[0, 1:], Y[0, 1:]]) - a
+    best = -np.inf
+    for copy in (-1, 0, 1):
+        u = np.array([np.sin(ray - copy * period), np.cos(ray - copy * period)])
+        den = u[0] * d[:, 1] - u[1] * d[:, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = (a[:, 0] * d[:, 1] - a[:, 1] * d[:, 0]) / den
+            t = (a[:, 0] * u[1] - a[:, 1] * u[0]) / den
+        ok = (den != 0) & (t >= 0) & (t <= 1) & (r > 0)
+        if ok.any():
+            best = max(best, float(r[ok].max()))
+    return best
+
+
+# ---- outlines users draw ---------------------------------------------------------
+def trapezoid(m, z, e=0.0, left=20.0, right=20.0, addendum=1.0, dedendum=1.25, land=0.95):
+    """A straight-sided tooth with sharp corners (tooth frame, mm): flanks inclined by
+    ``left`` / ``right`` deg to the tooth axis, half a tooth thickness pi m / 4 on the
+    pitch line (height e above the neutral layer), root lands reaching ``land`` of the
+    half pitch."""
+    r_f = m * z / 2
+    top, root = e + addendum * m, e - dedendum * m
+    tl, tr = np.tan(np.radians(left)), np.tan(np.radians(right))
+    w = land * (np.pi * m / 2) * (r_f - e - dedendum * m) / r_f
+    return [[-w, root], [-np.pi * m / 4 - dedendum * m * tl, root], [-np.pi * m / 4 + addendum * m * tl, top],
+            [np.pi * m / 4 - addendum * m * tr, top], [np.pi * m / 4 + dedendum * m * tr, root], [w, root]]
