@@ -23,7 +23,8 @@ from . import bodies, shapes
 
 GROUP = {"module": "Gear", "z_flex": "Gear", "z_circular": "Gear", "omega_star": "Gear",
          "wave_generator": "Gear", "neutral_offset": "Gear"}
-FORM_NAMES = {"double_arc": "DoubleArc", "involute": "Involute", "s_tooth": "STooth", "custom": "Custom"}
+FORM_NAMES = {"double_arc": "DoubleArc", "tri_arc": "TriArc", "involute": "Involute", "s_tooth": "STooth",
+              "custom": "Custom"}
 OUTPUTS = [
     # property, type, figure key, scale, doc
     ("MeshingDepth", "App::PropertyLength", "meshing_depth", "meshing depth at the major axis"),

@@ -40,7 +40,7 @@ PARAMS = [
     Param("z_circular", 202, "1", "circular-spline tooth count Z_R (Z_R - Z_F: positive multiple of 2)",
           kind=int, low=22, high=100002),
     Param("omega_star", 1.0, "1", "radial deformation coefficient omega* = w0 / m", low=0.0,
-          low_open=True, high=2.0),
+          low_open=True, high=3.0),
     Param("wave_generator", "ellipse", "", "neutral-curve model", kind=str, choices=("ellipse", "cosine")),
     Param("neutral_offset", 0.0, "mm", "e: neutral layer to flexspline pitch circle", low=0.0, high=50.0),
     Param("steps", 181, "1", "sampled wave-generator positions over phi = -90..90 deg (each ray's maximum is "

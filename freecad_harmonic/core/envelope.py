@@ -355,6 +355,47 @@ def polar_boundary(X, Y, period, n, outline=None, table=None, phi=None, skip=0.0
     return Boundary(theta, r, position, phi_form)
 
 
+#: a chord of the polar boundary longer than STEEP times the arc between its rays
+#: (the boundary within 14 deg of radial) is split by a new ray, at most STEEP_LEVELS times
+STEEP = 4.0
+STEEP_LEVELS = 10
+
+
+def densify_steep(boundary, X, Y, period, outline, table, phi, skip=0.0, scale=1.0, above=-np.inf,
+                  budget=None):
+    """The boundary with rays added where it is nearly radial.
+
+    Rays at equal polar angles resolve a steep stretch of the boundary (a tooth corner
+    moving almost radially near the major axis) in few, long chords; the fit and the
+    check between them would see a chord, not the boundary. Such chords are halved by
+    a ray (its exact maximum over continuous phi) until each is at most STEEP times
+    its arc, or STEEP_LEVELS halvings. Only chords reaching above ``above`` (mm: where
+    the tooth space follows the envelope) are split, and at most ``budget`` rays are
+    added (default: half the rays). ``scale`` (the module, mm) sets the floor margin.
+    """
+    theta, r, ph = boundary.theta, boundary.r, boundary.phi
+    base = (theta[-1] - theta[0]) / (len(theta) - 1)
+    budget = len(theta) // 2 if budget is None else budget
+    for _ in range(STEEP_LEVELS):
+        x, y = r * np.sin(theta), r * np.cos(theta)
+        chord = np.hypot(np.diff(x), np.diff(y))
+        arc = 0.5 * (r[:-1] + r[1:]) * np.diff(theta)
+        steep = np.flatnonzero((chord > STEEP * arc) & (np.diff(theta) > base / 2 ** STEEP_LEVELS)
+                               & (np.maximum(r[:-1], r[1:]) > above))
+        if not steep.size or steep.size > budget:
+            break
+        budget -= steep.size
+        mid = 0.5 * (theta[steep] + theta[steep + 1])
+        floor = np.minimum(r[steep], r[steep + 1]) - 0.05 * scale
+        r_new, ph_new = envelope_at(mid, X, Y, period, outline, table, phi, floor=floor, skip=skip)
+        order = np.argsort(np.concatenate([theta, mid]), kind="stable")
+        theta = np.concatenate([theta, mid])[order]
+        r = np.concatenate([r, r_new])[order]
+        ph = np.concatenate([ph, ph_new])[order]
+    position = np.clip(np.searchsorted(phi, ph), 0, len(phi) - 1)
+    return Boundary(theta, r, position, ph)
+
+
 def cartesian_boundary(X, Y, period, n, half_width):
     """The classic boundary: largest Y_G per X_G over [-half_width, half_width]."""
     x0, step = -half_width, 2 * half_width / (n - 1)

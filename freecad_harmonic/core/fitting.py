@@ -36,6 +36,8 @@ FitResult = namedtuple("FitResult", "method curve deviation max_dev rms_dev")
 
 #: target points at least in every knot span of a least-squares B-spline
 MIN_PER_SPAN = 4
+#: a piece of at most this many points that no cubic fits becomes the polyline of its points
+SHORT_PIECE = 64
 
 
 def evaluate(curve, u):
@@ -151,9 +153,10 @@ def polyline(pts):
 
 def fit_bspline(pts, tol, degree=3):
     """The B-spline with the fewest poles whose deviation stays within +-tol, checked
-    along the whole curve. A piece of fewer than 2 MIN_PER_SPAN + 1 points (a short
-    run between two corners) is the polyline of its points. Raises DesignError
-    (``fit_tolerance``) when no B-spline meets the tolerance."""
+    along the whole curve. A piece of fewer than 2 MIN_PER_SPAN + 1 points, or of at
+    most SHORT_PIECE points that no cubic fits (a short run between two corners), is
+    the polyline of its points. Raises DesignError (``fit_tolerance``) when no
+    B-spline meets the tolerance."""
     target = PolarTarget(pts)
     if len(pts) < 2 * MIN_PER_SPAN + 1:
         return _result("bspline", polyline(pts), pts, target)
@@ -173,11 +176,16 @@ def fit_bspline(pts, tol, degree=3):
             break
         else:
             lo, n = n, min(2 * n, cap)
+    if hi is None and len(pts) <= SHORT_PIECE:  # a short run between corners: its points, joined
+        return _result("bspline", polyline(pts), pts, target)
     if hi is None:
         best = min(cache.values(), key=lambda r: r.max_dev)
-        raise DesignError("fit_tolerance", f"no B-spline with up to {cap} poles keeps a flank piece within "
-                          f"+-{tol * 1e3:.4g} um of the envelope (best {best.max_dev * 1e3:.4g} um): "
-                          "raise fit_tolerance or rays")
+        error = DesignError("fit_tolerance", f"no B-spline with up to {cap} poles keeps a flank piece within "
+                            f"+-{tol * 1e3:.4g} um of the envelope (best {best.max_dev * 1e3:.4g} um): "
+                            "raise fit_tolerance or rays")
+        dev = np.where(np.isfinite(best.deviation), np.abs(best.deviation), np.inf)
+        error.worst = int(np.argmax(dev)) // 2  # check points: the targets and the middles between
+        raise error
     while hi - lo > 1:
         mid = (lo + hi) // 2
         if trial(mid).max_dev <= tol:
@@ -185,6 +193,26 @@ def fit_bspline(pts, tol, degree=3):
         else:
             lo = mid
     return trial(hi)
+
+
+#: how many times a flank piece that no B-spline fits may be halved
+SPLIT_DEPTH = 4
+
+
+def fit_bspline_pieces(pts, tol, degree=3, depth=SPLIT_DEPTH):
+    """B-splines of a flank piece (list of FitResult, joined end to end): one when one
+    fits (:func:`fit_bspline`); else the piece is cut at the target point nearest its
+    worst deviation (a bend too sharp or a corner too small to have been split) and
+    each half fitted the same way, at most ``depth`` times."""
+    try:
+        return [fit_bspline(pts, tol, degree)]
+    except DesignError as exc:
+        if depth <= 0 or len(pts) < 2 * (2 * MIN_PER_SPAN + 1):
+            raise
+        worst = exc.worst if getattr(exc, "worst", None) is not None else len(pts) // 2
+        cut = int(np.clip(worst, 2 * MIN_PER_SPAN, len(pts) - 1 - 2 * MIN_PER_SPAN))
+        return (fit_bspline_pieces(pts[:cut + 1], tol, degree, depth - 1)
+                + fit_bspline_pieces(pts[cut:], tol, degree, depth - 1))
 
 
 def fit_polynomial(pts, degree):

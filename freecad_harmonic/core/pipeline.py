@@ -22,12 +22,12 @@ from .envelope import Boundary
 from .errors import DesignError
 from .figures import meshing_figures
 from .kinematics import TabulatedPose, place, wave_generator
-from .toothspace import tooth_space
+from .toothspace import tooth_radius, tooth_space
 
 FIT_METHODS = ("bspline", "polynomial", "interpolating")
 #: a ray's sampled maximum is refined over continuous phi unless its neighbours bound
-#: it within this many m of the true maximum (a tenth of verify.PENETRATION)
-ENVELOPE_SKIP = 2.5e-5
+#: it within this many m of the true maximum (a 25th of verify.PENETRATION)
+ENVELOPE_SKIP = 1e-5
 
 
 @dataclass
@@ -83,11 +83,12 @@ def _mirrored(left, right):
 
 
 def _fit_piece(method, pts, design):
+    """Fits of one flank piece (a list: a B-spline fit may cut a piece it cannot follow)."""
     if method == "bspline":
-        return fitting.fit_bspline(pts, design.fit_tol / 2)
+        return fitting.fit_bspline_pieces(pts, design.fit_tol / 2)
     if method == "polynomial":
-        return fitting.fit_polynomial(pts, design.poly_degree)
-    return fitting.fit_interpolating(pts)
+        return [fitting.fit_polynomial(pts, design.poly_degree)]
+    return [fitting.fit_interpolating(pts)]
 
 
 def _fit_all(space, design):
@@ -105,7 +106,7 @@ def _fit_all(space, design):
             flank = getattr(space, side)
             if method != "bspline":
                 flank = [np.vstack([flank[0]] + [p[1:] for p in flank[1:]])]
-            out[method][side] = [_fit_piece(method, pts, design) for pts in flank]
+            out[method][side] = [r for pts in flank for r in _fit_piece(method, pts, design)]
     return out
 
 
@@ -173,6 +174,11 @@ def run_design(design, progress=None):
     period = design.pitch_angle
     skip = ENVELOPE_SKIP * design.module
     boundary = envelope.polar_boundary(X, Y, period, design.rays + 1, outline, table, phi, skip)
+    # the tooth space follows the envelope above the tip circle (toothspace.tooth_space)
+    tip = max(tooth_radius(outline, wg, np.pi / 2), tooth_radius(outline, wg, -np.pi / 2), boundary.r[0],
+              boundary.r[-1]) + design.tip_clearance * design.module
+    boundary = envelope.densify_steep(boundary, X, Y, period, outline, table, phi, skip, design.module,
+                                      above=tip - 0.01 * design.module)
     done("envelope")
     built = boundary if design.extraction == "polar" else \
         boundary._replace(r=_cartesian(design, X, Y, boundary.theta))
@@ -186,8 +192,8 @@ def run_design(design, progress=None):
     done("fit")
     rays, r_env, phi_env, target = _junction_envelope(parts_of[design.fit_method], boundary, space, X, Y,
                                                       outline, table, phi, period, design.module)
-    checks = {m: verify.check(design, parts, rays, r_env, phi_env, target, space.flank_range, design.fit_tol)
-              for m, parts in parts_of.items()}
+    checks = {m: verify.check(design, parts, rays, r_env, phi_env, target, space.flank_range, design.fit_tol,
+                              space.r_working) for m, parts in parts_of.items()}
     chosen = checks[design.fit_method]
     if not chosen.ok:
         hint = "choose fit_method bspline" if design.fit_method != "bspline" else \

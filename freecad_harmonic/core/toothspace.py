@@ -122,14 +122,15 @@ def _line_cross(p0, p1, q0, q1):
     return p0 + t * d1
 
 
-def split_at_corners(points, turn=CORNER_TURN, contrast=CORNER_CONTRAST):
+def split_at_corners(points, turn=CORNER_TURN, contrast=CORNER_CONTRAST, on_target=None):
     """Split a polyline at its corners: list of pieces sharing their end points.
 
     A corner is a vertex where the polyline turns by more than ``turn`` and by more
     than ``contrast`` times as much as two vertices before and after it (a smooth bend
     sampled coarsely turns about as much at its neighbours), or a chord whose two
     ends together turn so (the corner lies inside the chord: the two neighbouring
-    chords are extended to meet there, and that point joins both pieces).
+    chords are extended to meet there, and that point joins both pieces, when
+    ``on_target(q)`` accepts it; else the piece ends on the chord's first point).
     """
     if len(points) < 8:
         return [points]
@@ -145,18 +146,21 @@ def split_at_corners(points, turn=CORNER_TURN, contrast=CORNER_CONTRAST):
     cuts = []  # (index of the last point of the piece, corner point or None)
     j = 1
     while j < len(bend) - 1:
-        if bend[j] > turn and quiet(j, j, bend[j]):
-            cuts.append((j + 1, None))
-            j += 3
-            continue
         pair = bend[j] + bend[j + 1]
         if pair > turn and j + 3 < len(points) and quiet(j, j + 1, pair) and \
                 min(bend[j], bend[j + 1]) > 0.2 * pair:
             q = _line_cross(points[j], points[j + 1], points[j + 2], points[j + 3])
             if q is not None and np.hypot(*(q - points[j + 1])) < np.hypot(*(points[j + 2] - points[j + 1])):
-                cuts.append((j + 1, q))
+                if on_target is None or on_target(q):
+                    cuts.append((j + 1, q))
+                else:
+                    cuts.append((j + 1, None))
                 j += 4
                 continue
+        if bend[j] > turn and quiet(j, j, bend[j]):
+            cuts.append((j + 1, None))
+            j += 3
+            continue
         j += 1
     pieces, first, lead = [], 0, None
     for end, q in cuts:
@@ -199,6 +203,11 @@ def tooth_space(design, boundary, outline, wg, band=0.0):
     if r_root <= r_tip:
         raise DesignError("tip_clearance", f"the tooth space is {(r_tip - r_root) * 1e3:.3f} um shallower than "
                           "the tip circle: the teeth do not mesh (raise omega_star, or lower tip_clearance)")
+    def on_target(q):
+        """A corner point lies on the target at every ray (the fit sees every other)."""
+        th, r = np.arctan2(q[0], q[1]), np.hypot(q[0], q[1])
+        return abs(r - np.interp(th, theta, r_target)) <= band / 2
+
     flanks = {}
     ends = {}
     for side, step in (("left", -1), ("right", +1)):
@@ -208,7 +217,7 @@ def tooth_space(design, boundary, outline, wg, band=0.0):
         idx = idx[(idx % FIT_EVERY == 0)]
         pts = np.vstack([polar_points(np.array([th_tip]), np.array([r_tip])),
                          polar_points(theta[idx[::-1]], r_target[idx[::-1]])])
-        flanks[side] = split_at_corners(pts)
+        flanks[side] = split_at_corners(pts, on_target=on_target)
         ends[side] = th_tip
     return ToothSpace(r_tip, r_root, tip_major, tip_minor, theta[i_centre], flanks["left"], flanks["right"],
                       theta, r_target, r_root - (1 + LIFT_BAND) * clearance, (ends["left"], ends["right"]))

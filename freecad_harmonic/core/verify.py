@@ -10,9 +10,11 @@ so the check measures the curves between the points that built them.
 - clearance(theta) = (r_CS(theta) - r_env(theta)) r_CS / sqrt(r_CS^2 + r_CS'^2): the
   radial gap turned into a normal distance by the profile's slope r_CS' = dr/dtheta;
   negative = interference. Its minimum is the design's true minimum clearance.
-- band: on the flanks, the same normal distance between the curves and their target
-  (the envelope offset by the backlash and half the fit tolerance, lifted at the
-  root); the bound is fit_tolerance / 2.
+- band: on the working flanks, the same normal distance between the curves and their
+  target (the envelope offset by the backlash and half the fit tolerance); the bound
+  is fit_tolerance / 2. In the lifted band at the root (above r_working, no contact)
+  the curves only have to stay between the envelope (the clearance above) and the
+  lifted target + fit_tolerance / 2.
 
 A result passes when the clearance is at least -PENETRATION m and the band
 deviation at most fit_tolerance / 2 + PENETRATION m (2.5e-4 m: 0.05 um at m = 0.2).
@@ -40,12 +42,12 @@ def profile_radius(parts):
     return theta, r, np.gradient(r, theta)
 
 
-def check(design, parts, rays, r_env, phi_env, r_target, flank_range, tolerance):
+def check(design, parts, rays, r_env, phi_env, r_target, flank_range, tolerance, r_working=np.inf):
     """Check the pieces of a tooth space (see the module docstring).
 
     rays (n,) sorted polar angles with the exact envelope r_env and its forming angle
     phi_env; r_target (n,) the flank target on them; flank_range (theta_left_tip,
-    theta_right_tip) where the band applies.
+    theta_right_tip) where the band applies; r_working: where the lifted root begins.
     """
     m = design.module
     limit = PENETRATION * m
@@ -61,7 +63,10 @@ def check(design, parts, rays, r_env, phi_env, r_target, flank_range, tolerance)
     gap = (r_cs - r_env) * normal
     worst = int(np.argmin(gap))
     on_flank = (rays > flank_range[0]) & (rays < flank_range[1])
-    band = np.abs((r_cs - r_target) * normal)[on_flank]
+    dev = (r_cs - r_target) * normal
+    lifted = r_target > r_working
+    dev[lifted] = np.maximum(dev[lifted] - tolerance / 2, 0.0)  # only the upper side counts there
+    band = np.abs(dev)[on_flank]
     band_dev = float(band.max()) if band.size else 0.0
     clearance = float(gap[worst])
     reasons = []

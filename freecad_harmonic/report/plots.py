@@ -16,7 +16,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
 from ..core.figures import working_rays
-from ..core.fitting import check_parameters, chord_parameter
+from ..core.fitting import evaluate
 
 FAMILY_CURVES = 90
 
@@ -115,16 +115,14 @@ def draw_preview(fig, result):
     fig.tight_layout()
 
 
-def _along(pieces, results):
-    """(arc length, deviation) of fits along a flank, piece after piece; a fit of the
-    whole flank (the comparison methods) is one piece of the joined polyline."""
-    if len(results) == 1 and len(pieces) > 1:
-        pieces = [np.vstack([pieces[0]] + [p[1:] for p in pieces[1:]])]
+def _along(results):
+    """(arc length, deviation) of the fits of a flank, piece after piece (each
+    piece's deviations are at points spread evenly along it)."""
     xs, ys, start = [], [], 0.0
-    for pts, res in zip(pieces, results):
+    for res in results:
+        pts = evaluate(res.curve, np.linspace(0.0, 1.0, 65))
         length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
-        u = check_parameters(chord_parameter(pts))
-        xs.append(start + u * length)
+        xs.append(start + np.linspace(0.0, length, len(res.deviation)))
         ys.append(res.deviation)
         start += length
     return np.concatenate(xs), np.concatenate(ys)
@@ -137,7 +135,7 @@ def draw_deviation(fig, result):
     for ax, side in zip(axes, ("left", "right")):
         for method, fits in result.fits.items():
             res = fits[side]
-            s, dev = _along(getattr(result.space, side), res)
+            s, dev = _along(res)
             poles = sum(len(r.curve.poles) for r in res)
             worst = max(r.max_dev for r in res)
             dev_text = f"max {worst * 1e3:.3f} um" if np.isfinite(worst) else "leaves its flank"

@@ -7,6 +7,7 @@ import pytest
 from freecad_harmonic.core import Design, run_design
 from freecad_harmonic.core.envelope import polar_boundary
 from freecad_harmonic.core.kinematics import wave_generator
+from freecad_harmonic.core.pipeline import ENVELOPE_SKIP
 from freecad_harmonic.core.verify import PENETRATION
 
 from . import brute
@@ -50,7 +51,7 @@ def test_envelope_is_exact_against_brute_force(case):
     included."""
     lo, hi = brute.envelope_error(case)
     m = case.design.module
-    assert lo > -1e-5 * m, f"engine below a sampled position by {-lo / m:.2e} m"
+    assert lo > -ENVELOPE_SKIP * m, f"engine below a sampled position by {-lo / m:.2e} m"
     assert hi < PENETRATION * m, f"engine above the brute force by {hi / m:.2e} m"
 
 

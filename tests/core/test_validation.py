@@ -29,7 +29,7 @@ def test_module_positive():
 
 
 def test_omega_star_range():
-    assert "omega_star <= 2" in raises("omega_star", {"omega_star": 2.5})
+    assert "omega_star <= 3" in raises("omega_star", {"omega_star": 3.5})
     raises("omega_star", {"omega_star": 0.0})
 
 

@@ -16,11 +16,12 @@ from collections import namedtuple
 import numpy as np
 
 from ..errors import DesignError
-from . import custom, double_arc, involute, s_tooth
+from . import custom, double_arc, involute, s_tooth, tri_arc
 from .geometry import flex_angle, self_intersections
 
 FORMS = {
     "double_arc": double_arc,
+    "tri_arc": tri_arc,
     "involute": involute,
     "s_tooth": s_tooth,
     "custom": custom,

@@ -73,12 +73,21 @@ def common_tangent(o1, r1, o2, r2):
 
 
 def build(ctx, p):
+    return build_arcs(ctx, p)
+
+
+def build_arcs(ctx, p, middle=None):
+    """The whole outline: convex arc, ``middle`` (None: the common tangent; else a
+    function (o1, r1, o2, r2, t1, t2) -> (polyline from T1 to T2, T1, T2)), concave arc."""
     m, r_m, e = ctx.module, ctx.r_m, ctx.e
     half = np.pi / ctx.z_flex
     r1, r2 = p["r1"] * m, p["r2"] * m
     o1 = np.array([-p["c1"] * m, e - p["e1"] * m])
     o2 = np.array([np.pi * m / 2 + p["c2"] * m, e + p["e2"] * m])
     t1, t2, _ = common_tangent(o1, r1, o2, r2)
+    link = np.vstack([t1, t2])
+    if middle is not None:
+        link, t1, t2 = middle(o1, r1, o2, r2, t1, t2)
     centre = (0.0, -r_m)
     r_tip = ctx.r_f + p["addendum"] * m
     r_root = ctx.r_f - p["dedendum"] * m
@@ -114,7 +123,7 @@ def build(ctx, p):
         a_root += 2 * np.pi
     concave = arc(o2, r2, a_t2, a_root, tol)
     root = flex_arc(r_root, t_root, half, r_m, tol)
-    lower = join(np.vstack([t1, t2]), concave)
+    lower = join(link, concave)
     lower, root = round_corner(lower, root, p["root_fillet"], m, +1, "tooth.root_fillet",
                                "between the concave arc and the root land", tol)
     right = join(tip, convex, lower, root)
