@@ -4,12 +4,14 @@ Bad input exits with status 2 and one line on stderr, never a traceback.
 """
 import argparse
 import os
+import signal
 import sys
 import warnings
 
 from .core.design import PARAMS, Design, DesignWarning, read_config
 from .core.errors import DesignError
 from .core.teeth import FORMS
+from .painters import Painters
 
 DEFAULT_OUT = "out"
 
@@ -75,14 +77,20 @@ def design_from_args(args, extra_keys=()):
 
 def cmd_envelope(args):
     from .core import run_design
-    from .report import files, plots
+    from .report import files, outputs
 
     data, _ = design_from_args(args)
     design = Design.from_dict(data)
-    result = run_design(design)
-    paths = files.write_envelope_outputs(result, args.out)
-    plots.envelope_figure(result, os.path.join(args.out, "envelope.png"))
-    plots.deviation_figure(result, os.path.join(args.out, "fit_deviation.png"))
+    staging = outputs.Staging(args.out)  # the folder is checked before computing
+    painter = Painters(1)  # imports matplotlib while the engine runs, then draws both figures
+    try:
+        result = run_design(design)
+        with staging as tmp:
+            painter.send([("envelope_figures", result, tmp)])
+            paths = files.write_envelope_outputs(result, tmp)
+            painter.wait()
+    finally:
+        painter.cancel()
     f = result.figures
     right = f["flanks"]["right"]
     print(f"design: {design.tooth['form']} tooth, m = {design.module:g} mm, Z_F = {design.z_flex}, "
@@ -92,23 +100,25 @@ def cmd_envelope(args):
     print(f"checked: min clearance {f['min_clearance'] * 1e3:.3f} um at any wave-generator angle "
           f"(phi = {f['min_clearance_phi_deg']:.2f} deg); flank within {f['fit_max_deviation'] * 1e3:.3f} um "
           f"of its target (band +-{design.fit_tol / 2 * 1e3:.3g} um)")
-    print(f"engine time {result.timings['total'] * 1e3:.0f} ms; outputs in {os.path.abspath(args.out)}: "
+    print(f"engine time {result.timings['total'] * 1e3:.0f} ms; outputs in {staging.out}: "
           + ", ".join(sorted(os.path.basename(p) for p in paths.values())) + ", envelope.png, fit_deviation.png")
     return 0
 
 
 def cmd_sweep(args):
     from .core import study
-    from .report import files, plots
+    from .report import files, outputs, plots
 
     data, _ = design_from_args(args)
     data.pop("omega_star", None)
     design = Design.from_dict(data)
+    staging = outputs.Staging(args.out)
     results, rows = study.sweep(design, args.omega)
     print(study.table(rows))
-    files.write_sweep_outputs(rows, args.out)
-    plots.omega_figure(results, rows, os.path.join(args.out, "omega_study.png"))
-    print(f"outputs in {os.path.abspath(args.out)}: sweep.csv, sweep.json, omega_study.png")
+    with staging as tmp:
+        files.write_sweep_outputs(rows, tmp)
+        plots.omega_figure(results, rows, os.path.join(tmp, "omega_study.png"))
+    print(f"outputs in {staging.out}: sweep.csv, sweep.json, omega_study.png")
     return 0
 
 
@@ -150,17 +160,35 @@ def parser():
     return top
 
 
+def _terminated(signum, frame):
+    raise SystemExit(128 + signum)
+
+
 def main(argv=None):
+    """Run one command; every failure is one line on stderr: 2 for bad input or a
+    design the engine refuses, 130 on Ctrl-C, 143 on SIGTERM (nothing is written)."""
     args = parser().parse_args(argv)
+    signal.signal(signal.SIGTERM, _terminated)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", DesignWarning)
         try:
-            code = args.func(args)
+            return args.func(args)
         except DesignError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
+        except KeyboardInterrupt:
+            print("interrupted: nothing was written", file=sys.stderr)
+            return 130
+        except SystemExit as exc:
+            if exc.code == 128 + signal.SIGTERM:
+                print("terminated: nothing was written", file=sys.stderr)
+            raise
+        except MemoryError:
+            print("error: out of memory: lower steps or rays", file=sys.stderr)
+            return 2
+        except OSError as exc:
+            print(f"error: {exc.filename or 'output'}: {exc.strerror or exc}; nothing was written", file=sys.stderr)
+            return 2
         finally:
-            for w in caught:
-                if issubclass(w.category, DesignWarning):
-                    print(f"warning: {w.message}", file=sys.stderr)
-    return code
+            for message in dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, DesignWarning)):
+                print(f"warning: {message}", file=sys.stderr)

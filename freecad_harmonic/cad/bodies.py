@@ -1,7 +1,7 @@
 """Optional bodies of the drive: the flexspline and the wave generator, and the 3D
 interference check between the deformed flexspline and the circular spline.
 
-The flexspline tooth outline is fitted once with a B-spline (within 0.1 um inside the
+The flexspline tooth outline is fitted once with a B-spline (within 5e-4 m inside the
 outline) and every tooth
 is a rigid copy of it, placed by the same kinematics as the envelope
 (:mod:`freecad_harmonic.core.flexspline`). Its rim runs down to ``rim`` below the
@@ -12,30 +12,40 @@ import FreeCAD as App
 import Part
 
 from ..core import fitting
+from ..core.errors import DesignError
+from ..core.teeth.geometry import vertex_normals
 from ..core.flexspline import neutral_offset_curve, place_points, tooth_poses
 from .shapes import bspline, ring_face
 
-#: fit tolerance of the flexspline tooth outline (mm)
-TOOTH_FIT = 1e-4
+#: fit tolerance of the flexspline tooth outline, in multiples of m (0.1 um at m = 0.2)
+TOOTH_FIT = 5e-4
 #: common() volumes below this count as no interference (mm^3): the tooth outline's
 #: B-spline may sit up to 0.1 um off, which over a contact line of the face width
 #: gives at most about 1e-6 mm^3
 INTERFERENCE_TOLERANCE = 1e-4
 
 
-def tooth_curve(outline, trim):
+def tooth_curve(outline, trim, r_m, module):
     """FitCurve of the flexspline tooth outline (tooth frame), both root-land ends
     shortened by ``trim`` mm so that neighbouring teeth, which turn against each other
-    on the deformed rim, are joined by short lines instead of overlapping."""
+    on the deformed rim, are joined by short lines instead of overlapping.
+
+    One-sided, like the circular spline's flanks: the curve stays within TOOTH_FIT m
+    inside the true outline, so fitting never creates interference. It is fitted as a
+    polar graph about the flexspline centre (0, -r_m); an outline that is none, or
+    that no B-spline follows, is kept as the polyline of its points."""
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(outline, axis=0).T))])
     keep = (s > trim) & (s < s[-1] - trim)
     ends = [np.interp(v, s, outline[:, i]) for v in (trim, s[-1] - trim) for i in (0, 1)]
     pts = np.vstack([ends[:2], outline[keep], ends[2:]])
-    normals = fitting.flank_normals(pts, True)  # towards the space
-    # one-sided, like the circular spline's flanks: the curve stays within TOOTH_FIT
-    # inside the true outline, so fitting never creates interference
-    inner = pts - 0.5 * TOOTH_FIT * normals
-    return fitting.fit_bspline(inner, normals, 0.5 * TOOTH_FIT).curve
+    tol = TOOTH_FIT * module
+    inner = pts - 0.5 * tol * vertex_normals(pts) + [0.0, r_m]  # the normals point into the space
+    try:
+        curve = fitting.fit_bspline(inner, 0.5 * tol)
+        curve = curve.curve
+    except DesignError:
+        curve = fitting.polyline(inner)
+    return curve._replace(poles=curve.poles - [0.0, r_m])
 
 
 def _closed_curve(points):

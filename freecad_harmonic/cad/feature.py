@@ -222,7 +222,8 @@ class HarmonicDrive:
         """B-spline of the flexspline tooth (cached with the engine result)."""
         cached = getattr(self, "_tooth", None)
         if cached is None or cached[0] is not result:
-            self._tooth = (result, bodies.tooth_curve(result.outline, 0.02 * result.design.module))
+            d = result.design
+            self._tooth = (result, bodies.tooth_curve(result.outline, 0.02 * d.module, d.r_m, d.module))
         return self._tooth[1]
 
     def interference(self, obj, angle_deg=None):

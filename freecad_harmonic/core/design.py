@@ -14,7 +14,7 @@ from dataclasses import field, make_dataclass
 
 import numpy as np
 
-from .errors import DesignError
+from .errors import DesignError, DesignWarning  # noqa: F401  (DesignWarning is part of this API)
 from .params import Param, check_all
 from .teeth import FORMS, SAMPLING, ToothContext, build_outline, custom
 
@@ -28,10 +28,6 @@ FIT_TOLERANCE = (1e-4, 0.05)
 WAVES = 2
 #: the largest w0 / r_m accepted (Z_F = 20 at omega* = 2 is 0.2)
 MAX_STRAIN = 0.25
-
-
-class DesignWarning(UserWarning):
-    """A valid design outside the range the method's literature recommends."""
 
 
 PARAMS = [

@@ -1,4 +1,4 @@
-"""The one error type the core raises for bad input."""
+"""The one error type the core raises for bad input, and its warning."""
 
 
 class DesignError(ValueError):
@@ -12,3 +12,8 @@ class DesignError(ValueError):
     def __init__(self, parameter, message):
         self.parameter = parameter
         super().__init__(f"{parameter}: {message}")
+
+
+class DesignWarning(UserWarning):
+    """A valid design outside the recommended range, or an input the core changed to
+    use it (a trimmed outline); printed as one line."""

@@ -40,5 +40,6 @@ def test_interference_check_sees_a_fat_tooth(full):
     local.Placement = App.Placement()
     from freecad_harmonic.core.kinematics import wave_generator
     volume = bodies.interference_volume(local, d, wave_generator(d), fat,
-                                        bodies.tooth_curve(fat, 0.02 * d.module), full.FaceWidth.Value)
+                                        bodies.tooth_curve(fat, 0.02 * d.module, d.r_m, d.module),
+                                        full.FaceWidth.Value)
     assert volume > 100 * bodies.INTERFERENCE_TOLERANCE

@@ -38,7 +38,10 @@ def test_fixture_opens_and_recomputes(meta_path, tmp_path):
         fresh = App.newDocument("fresh")
         try:
             from freecad_harmonic.cad import make_harmonic_drive
-            ref = make_harmonic_drive(fresh, **meta["properties"])
+            from freecad_harmonic.cad.feature import design_properties
+            saved = {name: getattr(obj, name) for name, *_ in design_properties()}  # as the file holds them
+            saved.update(ToothForm=obj.ToothForm, FaceWidth=obj.FaceWidth)
+            ref = make_harmonic_drive(fresh, **saved)
             assert obj.Shape.Volume == pytest.approx(ref.Shape.Volume, rel=1e-9)
         finally:
             App.closeDocument(fresh.Name)

@@ -53,12 +53,52 @@ def test_custom_nan():
 
 def test_custom_self_intersection():
     pts = [[-0.1, 0], [0.1, 0.1], [0.1, 0], [-0.1, 0.1]]
-    assert "intersects itself" in raises("tooth", {"tooth": {"form": "custom", "points": pts}})
+    assert "crosses, touches" in raises("tooth", {"tooth": {"form": "custom", "points": pts}})
+
+
+@pytest.mark.parametrize("pts", [
+    [[-0.3, -0.18], [-0.2, -0.18], [-0.09, 0.16], [0.09, 0.16], [-0.2, -0.18], [0.3, -0.18]],  # vertex on vertex
+    [[-0.3, -0.18], [-0.2, -0.18], [-0.25, -0.18], [-0.09, 0.16], [0.09, 0.16], [0.3, -0.18]],  # runs back
+    [[-0.3, -0.18], [0.0, 0.2], [0.1, 0.0], [0.0, 0.1], [0.3, -0.18]],  # a vertex touching a segment
+])
+def test_touching_and_overlapping_outlines_are_refused(pts):
+    assert "crosses, touches" in raises("tooth", {"tooth": {"form": "custom", "points": pts}})
+
+
+def test_repeated_points_are_merged():
+    """CAD exports repeat the point where two curves meet."""
+    pts = [[-0.3, -0.18], [-0.2, -0.18], [-0.2, -0.18], [-0.09, 0.16], [0.09, 0.16], [0.09, 0.16],
+           [0.2, -0.18], [0.3, -0.18]]
+    assert len(Design.from_dict({"tooth": {"form": "custom", "points": pts}}).outline()) == 6
+
+
+def test_root_lands_past_half_a_pitch_are_trimmed_with_a_warning():
+    """Most people draw one tooth with its root lands out to +-half a pitch on the pitch
+    line, which is wider than half a pitch at the root: the ends are trimmed."""
+    half = 0.995 * np.pi * 0.2 / 2
+    pts = [[-half, -0.25], [-0.2, -0.25], [-0.09, 0.16], [0.09, 0.16], [0.2, -0.25], [half, -0.25]]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        outline = Design.from_dict({"tooth": {"form": "custom", "points": pts}}).outline()
+    assert any("trimmed" in str(w.message) for w in caught)
+    t = np.arctan2(outline[:, 0], outline[:, 1] + Design().r_m)
+    assert np.abs(t).max() == pytest.approx(np.pi / 200, rel=1e-9)
 
 
 def test_custom_wider_than_one_pitch():
-    pts = [[-0.4, 0], [0, 0.1], [0.4, 0]]  # pitch at r = 20 mm is 0.628 mm
+    pts = [[-0.4, 0], [-0.35, 0.1], [0, 0.1], [0.35, 0.1], [0.4, 0]]  # the tooth itself leaves the pitch
     assert "wider than one pitch" in raises("tooth", {"tooth": {"form": "custom", "points": pts}})
+
+
+def test_simple_check_is_fast_for_100k_points():
+    """shapely's is_simple, not an O(n^2) pair test: 100 000 points well under a second."""
+    import time
+    from freecad_harmonic.core.teeth import _check_simple
+    t = np.linspace(0, np.pi, 100000)
+    pts = np.column_stack([np.cos(t), np.sin(t)])
+    start = time.perf_counter()
+    _check_simple(pts, "tooth")
+    assert time.perf_counter() - start < 1.0
 
 
 def test_unknown_keys():

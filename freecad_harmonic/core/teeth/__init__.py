@@ -15,9 +15,9 @@ from collections import namedtuple
 
 import numpy as np
 
-from ..errors import DesignError
+from ..errors import DesignError, DesignWarning
 from . import custom, double_arc, involute, s_tooth, tri_arc
-from .geometry import flex_angle, self_intersections
+from .geometry import flex_angle
 
 FORMS = {
     "double_arc": double_arc,
@@ -48,29 +48,82 @@ def build_outline(ctx, form, params):
     return check_outline(outline, ctx, "tooth")
 
 
+class OutlineWarning(DesignWarning):
+    """An outline was changed to make it usable (trimmed root lands, merged points)."""
+
+
 def check_outline(outline, ctx, name):
-    """Validate an outline (see :func:`build_outline`); raises DesignError(name)."""
+    """Validate an outline (see :func:`build_outline`); raises DesignError(name).
+
+    Consecutive points closer than 1e-9 m are merged (CAD exports repeat the point
+    where two curves meet); root lands that reach past half a pitch about the
+    flexspline centre are trimmed at +-pi/Z_F (an OutlineWarning says so); the
+    outline must then be a simple curve: shapely's ``is_simple`` catches crossings,
+    a vertex touching another segment and collinear overlaps (GEOS, O(n log n)).
+    """
     if outline.ndim != 2 or outline.shape[1] != 2:
         raise DesignError(name, "the outline must be a list of [x, y] points")
-    if len(outline) < 3:
-        raise DesignError(name, f"the outline has {len(outline)} points: at least 3 are needed")
     if not np.all(np.isfinite(outline)):
         raise DesignError(name, "the outline contains NaN or infinite coordinates")
+    if np.abs(outline).max() > 10 * ctx.r_f:
+        raise DesignError(name, f"a coordinate of {np.abs(outline).max():.4g} mm lies far outside the tooth "
+                          f"(the tooth frame's origin is on the neutral layer; r_F = {ctx.r_f:g} mm)")
     step = np.hypot(*np.diff(outline, axis=0).T)
-    if np.any(step == 0):
-        raise DesignError(name, "the outline repeats a point: consecutive points must differ")
+    outline = outline[np.concatenate([[True], step > 1e-9 * ctx.module])]
+    if len(outline) < 3:
+        raise DesignError(name, f"the outline has {len(outline)} distinct points: at least 3 are needed")
     t = flex_angle(outline, ctx.r_m)
     if t[0] > t[-1]:
         outline, t = outline[::-1].copy(), t[::-1]
-    span = t.max() - t.min()
-    pitch = 2 * np.pi / ctx.z_flex
-    if span > pitch * (1 + 1e-9):
-        raise DesignError(
-            name,
-            f"the outline spans {np.degrees(span):.4f} deg about the flexspline centre, "
-            f"wider than one pitch (360/Z_F = {np.degrees(pitch):.4f} deg)")
-    crossings = self_intersections(outline)
-    if crossings:
-        i, j = crossings[0]
-        raise DesignError(name, f"the outline intersects itself (segments {i} and {j})")
+    half = np.pi / ctx.z_flex
+    if t.min() < -half * (1 + 1e-9) or t.max() > half * (1 + 1e-9):
+        outline = _trim_to_pitch(outline, ctx, half, name)
+    _check_simple(outline, name)
     return outline
+
+
+def _trim_to_pitch(outline, ctx, half, name):
+    """Cut the ends of the outline at +-half (rad) about the flexspline centre; what is
+    cut must be root land (the lowest quarter of the tooth's height) and the part
+    between must lie inside that wedge (it is the tooth)."""
+    import warnings
+
+    t = flex_angle(outline, ctx.r_m)
+    inside = np.abs(t) <= half
+    idx = np.flatnonzero(inside)
+    radius = np.hypot(outline[:, 0], outline[:, 1] + ctx.r_m)
+    low = radius.min() + 0.25 * (radius.max() - radius.min())  # root lands lie in the lowest quarter
+    if not idx.size or not inside[idx[0]:idx[-1] + 1].all() or np.any(radius[~inside] > low):
+        raise DesignError(name, f"the outline spans {np.degrees(t.max() - t.min()):.4f} deg about the flexspline "
+                          f"centre and leaves the pitch (360/Z_F = {np.degrees(2 * half):.4f} deg) between its "
+                          "ends: the tooth is wider than one pitch")
+    centre = np.array([0.0, -ctx.r_m])
+
+    def cut(a, b, limit):
+        """Where segment a-b crosses the ray at clockwise angle ``limit``."""
+        u = np.array([np.sin(limit), np.cos(limit)])
+        d = b - a
+        den = u[0] * d[1] - u[1] * d[0]
+        s = ((a - centre)[0] * u[1] - (a - centre)[1] * u[0]) / den
+        return a + s * d
+
+    pts = list(outline[idx[0]:idx[-1] + 1])
+    if idx[0] > 0:
+        a, b = outline[idx[0] - 1], outline[idx[0]]
+        pts.insert(0, cut(a, b, np.sign(t[idx[0] - 1]) * half))
+    if idx[-1] < len(outline) - 1:
+        a, b = outline[idx[-1]], outline[idx[-1] + 1]
+        pts.append(cut(a, b, np.sign(t[idx[-1] + 1]) * half))
+    warnings.warn(f"{name}: the root lands reach past half a pitch about the flexspline centre: trimmed at "
+                  f"+-180/Z_F = +-{np.degrees(half):.4f} deg", OutlineWarning, stacklevel=4)
+    out = np.array(pts)
+    step = np.hypot(*np.diff(out, axis=0).T)
+    return out[np.concatenate([[True], step > 0])]
+
+
+def _check_simple(outline, name):
+    from shapely.geometry import LineString
+
+    if not LineString(outline).is_simple:
+        raise DesignError(name, "the outline crosses, touches or runs back over itself: it must be one simple "
+                          "curve from one root land to the other")

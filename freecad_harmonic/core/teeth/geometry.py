@@ -111,20 +111,6 @@ def segment_intersections(p, q):
     return out
 
 
-def self_intersections(p):
-    """Index pairs of non-adjacent segments of polyline p that cross (O(n^2))."""
-    a, b = p[:-1], p[1:]
-    r = b - a
-    qp = a[None, :, :] - a[:, None, :]
-    denom = r[:, None, 0] * r[None, :, 1] - r[:, None, 1] * r[None, :, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = (qp[..., 0] * r[None, :, 1] - qp[..., 1] * r[None, :, 0]) / denom
-        t = (qp[..., 0] * r[:, None, 1] - qp[..., 1] * r[:, None, 0]) / denom
-    hit = (denom != 0) & (s > 0) & (s < 1) & (t > 0) & (t < 1)
-    i, j = np.nonzero(np.triu(hit, 2))
-    return [(int(u), int(v)) for u, v in zip(i, j)]
-
-
 def fillet(p, q, radius, side, tol):
     """Round the corner where polyline ``p`` ends and polyline ``q`` starts.
 

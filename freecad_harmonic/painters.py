@@ -1,0 +1,75 @@
+"""A figure process forked before the engine runs, so that matplotlib's import and
+the drawing go on beside the engine's work."""
+import os
+import pickle
+import signal
+
+
+class Painters:
+    """Figures drawn by forked children that import matplotlib while this process
+    computes (see docs/BENCHMARKS.md: one child beats drawing after the engine, and
+    beats two children, on 2 cores). Each child waits on a pipe for the name of one
+    pickled job (a function of :mod:`.report.plots`, *args), runs it and exits; a
+    pipe closed without a job (the run failed) makes it exit quietly. Without fork
+    (not POSIX) the jobs run in this process."""
+
+    def __init__(self, count):
+        self.children = []
+        for _ in range(count if hasattr(os, "fork") else 0):
+            read, write = os.pipe()
+            pid = os.fork()
+            if pid == 0:  # the child: keep only its own pipe's reading end
+                os.close(write)
+                for _, other in self.children:
+                    os.close(other)
+                code = 1
+                try:
+                    signal.signal(signal.SIGINT, signal.SIG_DFL)
+                    from .report import plots  # imported before the job arrives
+                    with os.fdopen(read, "rb") as fh:
+                        where = fh.read().decode()
+                    if where:
+                        with open(where, "rb") as fh:
+                            job = pickle.load(fh)
+                        os.remove(where)
+                        getattr(plots, job[0])(*job[1:])
+                    code = 0
+                finally:
+                    os._exit(code)
+            os.close(read)
+            self.children.append((pid, write))
+
+    def send(self, jobs):
+        """Hand the jobs to the children (or draw them here, without fork)."""
+        self.jobs = jobs
+        if not self.children:
+            from .report import plots
+            for job in jobs:
+                getattr(plots, job[0])(*job[1:])
+            return
+        for k, ((pid, write), job) in enumerate(zip(self.children, jobs)):
+            # the job goes through a file beside the figure and only its name through
+            # the pipe, so that this process never waits for a child still importing
+            where = os.path.join(job[-1] if os.path.isdir(job[-1]) else os.path.dirname(job[-1]),
+                                 f".job-{k}.pickle")
+            with open(where, "wb") as fh:
+                pickle.dump(job, fh, protocol=pickle.HIGHEST_PROTOCOL)
+            with os.fdopen(write, "wb") as fh:
+                fh.write(where.encode())
+
+    def wait(self):
+        """Wait for the children; OSError names the figures that failed."""
+        failed = [job[-1] for (pid, _), job in zip(self.children, self.jobs) if os.waitpid(pid, 0)[1] != 0]
+        self.children = []
+        if failed:
+            raise OSError(f"could not draw {', '.join(os.path.basename(p) for p in failed)}")
+
+    def cancel(self):
+        """End the children that got no job (a failed run); they write nothing."""
+        for pid, write in self.children:
+            try:
+                os.close(write)
+            except OSError:  # already handed over
+                pass
+            os.waitpid(pid, 0)
+        self.children = []
