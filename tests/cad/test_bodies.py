@@ -1,7 +1,9 @@
 """Flexspline and wave-generator bodies, and the 3D interference check."""
 import pytest
 
-import FreeCAD as App
+from .conftest import freecad
+
+App = freecad()
 
 from freecad_harmonic.cad import bodies, make_harmonic_drive
 

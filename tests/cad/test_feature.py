@@ -6,7 +6,9 @@ import os
 import numpy as np
 import pytest
 
-import FreeCAD as App
+from .conftest import freecad
+
+App = freecad()
 
 from freecad_harmonic.cad import feature
 

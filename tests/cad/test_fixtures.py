@@ -6,7 +6,9 @@ import os
 
 import pytest
 
-import FreeCAD as App
+from .conftest import freecad
+
+App = freecad()
 
 # Debian's FreeCAD blocks imports of modules outside FreeCAD and its Mod folders while
 # a document is restored: a script imports the package first (test_install.py shows
