@@ -1,10 +1,11 @@
 """Engine benchmark: prints its figures (run with /usr/bin/python3 benchmarks/bench_engine.py).
 
-1. The default design: median time of each stage over repeated runs.
+1. The default design and a sharp-cornered custom tooth: median time of each stage.
 2. The envelope's cost against positions x outline points (it should be linear).
 3. A plain per-point loop of the same polar method (every ray, every position,
    every segment in Python loops) as the baseline, timed on a subset of rays and
    scaled to the full ray count (its cost is linear in the rays).
+4. The default command line as a fresh process.
 """
 import os
 import platform
@@ -30,14 +31,37 @@ def median_ms(fn, repeat):
     return 1e3 * statistics.median(times)
 
 
-def default_design(repeat=15):
-    d = Design()
+SHARP = [[-0.30, -0.18], [-0.20, -0.18], [-0.09, 0.16], [0.09, 0.16], [0.20, -0.18], [0.30, -0.18]]
+
+
+def stages(title, d, repeat=15):
     run_design(d)  # warm-up
     runs = [run_design(d).timings for _ in range(repeat)]
-    print(f"1. default design (m = 0.2, Z_F = 200, Z_R = 202, omega* = 1, double arc, "
-          f"{d.steps} positions, {d.rays + 1} rays), median of {repeat} runs:")
+    print(f"{title} ({d.steps} sampled positions, {d.rays + 1} rays), median of {repeat} runs:")
     for stage in runs[0]:
         print(f"   {stage:12s} {statistics.median(r[stage] for r in runs) * 1e3:8.1f} ms")
+
+
+def default_design():
+    stages("1. default design (m = 0.2, Z_F = 200, Z_R = 202, omega* = 1, double arc)", Design())
+    stages("1b. sharp-cornered custom tooth (5 straight segments, default gear)",
+           Design.from_dict({"tooth": {"form": "custom", "points": SHARP}}))
+
+
+def cli_process(repeat=7):
+    """The README's first command as a fresh process, PNGs included."""
+    import subprocess
+    import tempfile
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    times = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(repeat):
+            t = time.perf_counter()
+            subprocess.run(["/usr/bin/python3", "-m", "freecad_harmonic", "envelope", "--out", tmp + "/o"],
+                           cwd=root, check=True, capture_output=True)
+            times.append(time.perf_counter() - t)
+    print(f"4. default CLI process (envelope, all outputs and PNGs), median of {repeat}: "
+          f"{statistics.median(times):.2f} s")
 
 
 def resample(outline, n):
@@ -109,3 +133,4 @@ if __name__ == "__main__":
     default_design()
     scaling()
     baseline()
+    cli_process()

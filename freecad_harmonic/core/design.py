@@ -28,10 +28,16 @@ FIT_TOLERANCE = (1e-4, 0.05)
 WAVES = 2
 #: the largest w0 / r_m accepted (Z_F = 20 at omega* = 2 is 0.2)
 MAX_STRAIN = 0.25
+#: the largest neutral offset e, in multiples of m
+MAX_OFFSET = 5.0
+#: memory budget of the sampled family: positions x rays, each about 40 bytes in the
+#: envelope's arrays (hits, forming segments and their temporaries): 1 GB
+BYTES_PER_CELL = 40
+MAX_CELLS = 25_000_000
 
 
 PARAMS = [
-    Param("module", 0.2, "mm", "module m", low=0.0, low_open=True, high=50.0),
+    Param("module", 0.2, "mm", "module m", low=0.05, high=50.0),
     Param("z_flex", 200, "1", "flexspline tooth count Z_F", kind=int, low=20, high=100000),
     Param("z_circular", 202, "1", "circular-spline tooth count Z_R (Z_R - Z_F: positive multiple of 2)",
           kind=int, low=22, high=100002),
@@ -44,9 +50,9 @@ PARAMS = [
     Param("rays", 2048, "1", "polar samples of the envelope over one circular-spline pitch (the fit takes every "
           "other one, the check all)", kind=int, low=1000, high=200000),
     Param("tip_clearance", 0.25, "m", "circular-spline tip circle above the flexspline tip at the minor axis",
-          low=0.0, high=2.0),
+          low=0.0, high=1.0),
     Param("root_clearance", 0.25, "m", "circular-spline root above the flexspline tip at the major axis",
-          low=0.0, high=2.0),
+          low=0.0, high=1.0),
     Param("backlash", 0.0, "mm", "normal offset of the circular-spline flanks (widens the space)",
           low=0.0, high=1.0),
     Param("fit_method", "bspline", "", "curve used for CAD and profile.csv", kind=str,
@@ -125,9 +131,17 @@ class Design(_Fields):
             raise DesignError(
                 "z_circular", f"Z_R - Z_F = {diff}: it must be a positive multiple of {WAVES} "
                 f"(the number of waves), e.g. z_circular = {self.z_flex + WAVES}")
-        if self.neutral_offset >= 0.5 * self.r_f:
-            raise DesignError("neutral_offset", f"{self.neutral_offset:g} mm: allowed 0 <= e < r_F / 2 "
-                              f"= {0.5 * self.r_f:g} mm")
+        if self.neutral_offset > MAX_OFFSET * self.module or self.neutral_offset >= 0.5 * self.r_f:
+            limit = min(MAX_OFFSET * self.module, 0.5 * self.r_f)
+            raise DesignError("neutral_offset", f"{self.neutral_offset:g} mm: allowed 0 <= e <= {MAX_OFFSET:g} m "
+                              f"and e < r_F / 2, here e <= {limit:.4g} mm (the neutral layer lies in the rim "
+                              "under the tooth: e = rim half-thickness + dedendum, 1 to 3 m in practice)")
+        cells = self.steps * (self.rays + 1)
+        if cells > MAX_CELLS:
+            raise DesignError("steps", f"steps x rays = {self.steps} x {self.rays + 1} = {cells:.3g} samples need "
+                              f"about {cells * BYTES_PER_CELL / 1e9:.1f} GB (budget "
+                              f"{MAX_CELLS * BYTES_PER_CELL / 1e9:.1f} GB): lower steps or rays; the envelope is "
+                              "refined over continuous phi, so the defaults are exact already")
         if self.w0 >= MAX_STRAIN * self.r_m:
             raise DesignError("omega_star", f"w0 = omega* m = {self.w0:g} mm is more than {MAX_STRAIN:.0%} of the "
                               f"neutral radius r_m = {self.r_m:g} mm: allowed omega* < "

@@ -79,7 +79,7 @@ class EditHarmonicDrive(_Command):
 class EnvelopePlot(_Command):
     icon = "HarmonicDriveEnvelope.svg"
     menu = "Envelope plot"
-    tip = "The family of tooth positions, the envelope, the conjugate points and the fit deviation"
+    tip = "The family of tooth positions, the envelope, the contact points and the fit deviation"
 
     def Activated(self):
         self.run_dialog("hd_window = hd_dialogs.EnvelopeWindow(drive); hd_window.show()")

@@ -28,7 +28,7 @@ class EnvelopeWindow(QtGui.QDialog):
         self.deviation = PlotWidget(size=(12, 4.2))
         self.envelope.draw(plots.draw_envelope, self.result)
         self.deviation.draw(plots.draw_deviation, self.result)
-        tabs.addTab(self.envelope, "Envelope and conjugate points")
+        tabs.addTab(self.envelope, "Envelope and contact points")
         tabs.addTab(self.deviation, "Fit deviation")
         layout = QtGui.QVBoxLayout(self)
         layout.addWidget(tabs)

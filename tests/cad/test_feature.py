@@ -195,3 +195,31 @@ def test_custom_tooth_from_a_sketch_matches_the_same_points(doc):
     ref = run_design(Design.from_dict({"tooth": {"form": "custom", "points": [list(p) for p in pts]}}))
     got = drive.Proxy.result(drive)
     assert np.max(np.abs(got.boundary.r - ref.boundary.r)) < 1e-9
+
+
+def test_a_refused_fit_keeps_the_last_good_shape(drive):
+    """The classic polynomial penetrates the default design: the engine refuses it in
+    one line, Status says so and the solid stays."""
+    volume = drive.Shape.Volume
+    drive.FitMethod = "polynomial"
+    drive.Document.recompute()
+    assert drive.Status.startswith("error: fit_method: polynomial fit refused")
+    assert "\n" not in drive.Status
+    assert drive.Shape.Volume == pytest.approx(volume, rel=1e-12)
+    drive.FitMethod = "bspline"
+    drive.Document.recompute()
+    assert drive.Status == "ok"
+
+
+def test_sharp_custom_tooth_gives_a_valid_solid_with_split_flanks(doc, tmp_path):
+    from freecad_harmonic.cad import make_harmonic_drive
+    pts = tmp_path / "sharp.csv"
+    pts.write_text("x,y\n-0.30,-0.18\n-0.20,-0.18\n-0.09,0.16\n0.09,0.16\n0.20,-0.18\n0.30,-0.18\n")
+    drive = make_harmonic_drive(doc, ToothForm="custom", CustomPoints=str(pts))
+    assert drive.Status == "ok", drive.Status
+    assert drive.Shape.isValid() and len(drive.Shape.Solids) == 1
+    result = drive.Proxy.result(drive)
+    splines = [e for e in feature.tooth_space_sketch(drive).Shape.Edges if "BSpline" in type(e.Curve).__name__]
+    assert len(splines) == len(result.pieces) - 2 > 2  # one edge per smooth flank piece
+    assert drive.MinClearance.Value == pytest.approx(result.figures["min_clearance"], rel=1e-9)
+    assert drive.MinClearance.Value > 0

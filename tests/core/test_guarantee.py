@@ -106,12 +106,13 @@ def test_report_is_strict_json(tmp_path):
 
 
 @pytest.mark.parametrize("args,param", [
-    (["--tip-clearance", "2", "--root-clearance", "2"], "omega_star"),
+    (["--omega-star", "0.5", "--tip-clearance", "1", "--root-clearance", "1"], "omega_star"),
     (["--fit-method", "polynomial"], "fit_method"),
 ])
 def test_designs_that_cannot_be_vouched_for_exit_2_in_one_line(tmp_path, args, param):
     proc = _cli(tmp_path, *args)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"error: {param}:") and "Traceback" not in proc.stderr
+    errors = [line for line in lines if not line.startswith("warning: ")]
+    assert len(errors) == 1 and errors[0].startswith(f"error: {param}:") and "Traceback" not in proc.stderr
     assert not (tmp_path / "o").exists()

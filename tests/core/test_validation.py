@@ -24,7 +24,8 @@ def test_tooth_difference_must_be_positive_multiple_of_two():
 
 
 def test_module_positive():
-    assert "0 < module" in raises("module", {"module": 0})
+    assert "0.05 <= module" in raises("module", {"module": 0})
+    raises("module", {"module": 0.01})
     raises("module", {"module": -0.1})
 
 
