@@ -53,15 +53,19 @@ def cli_process(repeat=7):
     import subprocess
     import tempfile
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    times = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for _ in range(repeat):
-            t = time.perf_counter()
-            subprocess.run(["/usr/bin/python3", "-m", "freecad_harmonic", "envelope", "--out", tmp + "/o"],
-                           cwd=root, check=True, capture_output=True)
-            times.append(time.perf_counter() - t)
-    print(f"4. default CLI process (envelope, all outputs and PNGs), median of {repeat}: "
-          f"{statistics.median(times):.2f} s")
+    def run(env):
+        times = []
+        with tempfile.TemporaryDirectory() as tmp:
+            for _ in range(repeat):
+                t = time.perf_counter()
+                subprocess.run(["/usr/bin/python3", "-m", "freecad_harmonic", "envelope", "--out", tmp + "/o"],
+                               cwd=root, check=True, capture_output=True, env={**os.environ, **env})
+                times.append(time.perf_counter() - t)
+        return statistics.median(times)
+
+    forked, inline = run({}), run({"FH_FIGURES_INLINE": "1"})
+    print(f"4. default CLI process (envelope, all outputs and PNGs), median of {repeat}: {forked:.2f} s "
+          f"(figures drawn by a process forked before the engine); {inline:.2f} s drawn after it, in turn")
 
 
 def resample(outline, n):

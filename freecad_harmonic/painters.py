@@ -11,11 +11,13 @@ class Painters:
     beats two children, on 2 cores). Each child waits on a pipe for the name of one
     pickled job (a function of :mod:`.report.plots`, *args), runs it and exits; a
     pipe closed without a job (the run failed) makes it exit quietly. Without fork
-    (not POSIX) the jobs run in this process."""
+    (not POSIX), or with FH_FIGURES_INLINE set, the jobs run in this process."""
 
     def __init__(self, count):
         self.children = []
-        for _ in range(count if hasattr(os, "fork") else 0):
+        if not hasattr(os, "fork") or os.environ.get("FH_FIGURES_INLINE"):  # the benchmark's comparison
+            count = 0
+        for _ in range(count):
             read, write = os.pipe()
             pid = os.fork()
             if pid == 0:  # the child: keep only its own pipe's reading end
