@@ -54,7 +54,12 @@ def design_from_args(args, extra_keys=()):
         value = getattr(args, p.key)
         if value is not None:
             data[p.key] = value
-    tooth = dict(data.get("tooth", {}))
+    tooth = data.get("tooth", {})
+    if not isinstance(tooth, dict):
+        if args.tooth_form or args.tooth or args.tooth_points:
+            raise DesignError("tooth", "must be an object like {\"form\": \"double_arc\"}")
+        return data, extra  # Design refuses it, naming the key
+    tooth = dict(tooth)
     if args.tooth_form:
         if tooth.get("form") not in (None, args.tooth_form):
             tooth = {}
@@ -128,13 +133,21 @@ def cmd_build(args):
     return headless.main(args)
 
 
+class _Parser(argparse.ArgumentParser):
+    """Argument errors in one line with a hint, not the whole usage."""
+
+    def error(self, message):
+        print(f"error: {message} (see {self.prog} --help)", file=sys.stderr)
+        raise SystemExit(2)
+
+
 def parser():
-    top = argparse.ArgumentParser(
+    top = _Parser(
         prog="python3 -m freecad_harmonic",
         description="Conjugate circular-spline teeth for strain wave gears by envelope simulation.",
         epilog="Lengths in mm, angles in degrees. Without --config the design is the classic example: "
                "m = 0.2 mm, Z_F = 200, Z_R = 202, omega* = 1.0, double-arc tooth.")
-    sub = top.add_subparsers(dest="command", required=True)
+    sub = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
     fmt = argparse.RawDescriptionHelpFormatter
     env = sub.add_parser("envelope", help="envelope, conjugate points, fits and figures of one design",
                          epilog=_forms_help(), formatter_class=fmt,

@@ -106,7 +106,7 @@ class Design(_Fields):
         values = check_all(PARAMS, {p.key: getattr(self, p.key) for p in PARAMS}, "")
         for key, value in values.items():
             object.__setattr__(self, key, value)
-        object.__setattr__(self, "tooth", _check_tooth(self.tooth))
+        object.__setattr__(self, "tooth", _check_tooth(self.tooth, SAMPLING * self.module))
         self.validate()
 
     @classmethod
@@ -227,10 +227,14 @@ def read_config(path):
     """The design dict of a JSON file (not yet validated); DesignError("config") when
     the file cannot be read or is not a JSON object."""
     try:
-        with open(path) as fh:
-            data = json.load(fh)
+        with open(path, "rb") as fh:
+            raw = fh.read()
     except OSError as exc:
         raise DesignError("config", f"cannot read {path}: {exc.strerror}") from None
+    try:
+        data = json.loads(raw.decode("utf-8-sig"))
+    except UnicodeDecodeError:
+        raise DesignError("config", f"{path} is not UTF-8 text (a design file is JSON, UTF-8)") from None
     except json.JSONDecodeError as exc:
         raise DesignError("config", f"{path} is not valid JSON: {exc}") from None
     if not isinstance(data, dict):
@@ -238,20 +242,21 @@ def read_config(path):
     return data
 
 
-def _check_tooth(tooth):
-    """Validate the ``tooth`` object; returns it with defaults filled in."""
+def _check_tooth(tooth, tol):
+    """Validate the ``tooth`` object; returns it with defaults filled in. ``tol`` (mm)
+    is the chord error for curves read from a DXF file."""
     if not isinstance(tooth, dict):
         raise DesignError("tooth", "must be an object like {\"form\": \"double_arc\"}")
     tooth = dict(tooth)
     form = tooth.pop("form", "double_arc")
-    if form not in FORMS:
+    if not isinstance(form, str) or form not in FORMS:
         raise DesignError("tooth.form", f"{form!r} is not allowed: one of " + ", ".join(repr(f) for f in FORMS))
     if form == "custom":
         for key in tooth:
             if key not in custom.KEYS:
                 raise DesignError("tooth." + key, "unknown key; allowed keys: " + ", ".join(custom.KEYS))
         if "file" in tooth and "points" not in tooth:
-            tooth["points"] = custom.load_points(tooth["file"])
+            tooth["points"] = custom.load_points(tooth["file"], tol)
         if "points" in tooth:
             tooth["points"] = np.asarray(tooth["points"], dtype=float).tolist() \
                 if _is_numeric_table(tooth["points"]) else tooth["points"]
@@ -263,5 +268,5 @@ def _is_numeric_table(points):
     try:
         np.asarray(points, dtype=float)
         return True
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return False

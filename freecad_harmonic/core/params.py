@@ -43,7 +43,13 @@ class Param:
                 raise DesignError(self.key, f"{value!r} is not allowed: {self.range_text()}")
             return value
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise DesignError(self.key, f"{value!r} is not {self.range_text()}")
+            raise DesignError(self.key, f"{str(value)[:40]!r} is not {self.range_text()}")
+        try:
+            finite = math.isfinite(float(value))
+        except OverflowError:  # an integer too large for a float
+            finite = False
+        if not finite:
+            raise DesignError(self.key, f"{str(value)[:20]} is not a finite number: {self.range_text()}")
         if self.kind is int:
             if float(value) != int(value):
                 raise DesignError(self.key, f"{value!r} is not {self.range_text()}")

@@ -1,0 +1,168 @@
+"""Tooth outlines as users have them: CSV as spreadsheets write it, JSON, DXF.
+
+Every reader returns an (n, 2) list of points in mm (the tooth frame) or raises one
+DesignError naming ``tooth.file``, with the line number where there is one.
+
+- CSV / text (``.csv``, ``.txt``, ``.dat`` and anything not JSON or DXF): UTF-8 with
+  or without a byte-order mark (Excel's "CSV UTF-8"), or Latin-1; CRLF or LF; an
+  optional header line; comma, semicolon, tab or spaces between the two columns;
+  decimal commas in semicolon files (the continental-European spreadsheet format);
+  ``#`` comment lines and blank lines are skipped. Exactly two values a line.
+- JSON: a list of [x, y] or an object ``{"points": [...]}``; a BOM is allowed.
+- DXF (read with ezdxf): LINE, ARC, CIRCLE arcs, LWPOLYLINE (bulges too), POLYLINE and
+  SPLINE entities of the model space, flattened within ``tol`` mm and chained end to
+  end into one open outline.
+"""
+import json
+import os
+
+import numpy as np
+
+from ..errors import DesignError
+
+KEY = "tooth.file"
+
+
+def _text(path):
+    with open(path, "rb") as fh:
+        data = fh.read()
+    if b"\0" in data:
+        raise DesignError(KEY, f"{path} is a binary file, not a text outline")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
+
+
+def read_json(path):
+    try:
+        data = json.loads(_text(path))
+    except json.JSONDecodeError as exc:
+        raise DesignError(KEY, f"{path} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") \
+            from None
+    if isinstance(data, dict):
+        if "points" not in data:
+            raise DesignError(KEY, f"{path}: a JSON object needs a 'points' list")
+        data = data["points"]
+    return data
+
+
+def _number(text, decimal_comma):
+    text = text.strip()
+    if decimal_comma:
+        text = text.replace(",", ".")
+    value = float(text)
+    if not np.isfinite(value):
+        raise ValueError(text)
+    return value
+
+
+def read_csv(path):
+    lines = _text(path).splitlines()
+    body = [(i + 1, line.strip()) for i, line in enumerate(lines) if line.strip() and not line.strip().startswith("#")]
+    if not body:
+        raise DesignError(KEY, f"{path} holds no points")
+    sample = " ".join(line for _, line in body[1:6] or body[:1])
+    if ";" in sample:
+        sep, decimal_comma = ";", True
+    elif "," in sample:
+        sep, decimal_comma = ",", False
+    elif "\t" in sample:
+        sep, decimal_comma = "\t", False
+    else:
+        sep, decimal_comma = None, False
+    rows = []
+    for k, (number, line) in enumerate(body):
+        cells = [c for c in (line.split(sep) if sep else line.split()) if c.strip() != ""]
+        try:
+            values = [_number(c, decimal_comma) for c in cells]
+        except ValueError:
+            if k == 0:  # a header line
+                continue
+            raise DesignError(KEY, f"{path}, line {number}: {line[:60]!r} is not two numbers x{sep or ' '}y") \
+                from None
+        if len(values) != 2:
+            raise DesignError(KEY, f"{path}, line {number}: {len(values)} values, expected 2 (x and y in mm)")
+        rows.append(values)
+    if not rows:
+        raise DesignError(KEY, f"{path} holds no points")
+    return rows
+
+
+def read_dxf(path, tol):
+    try:
+        import ezdxf
+        from ezdxf import path as dxf_path
+    except ImportError:
+        raise DesignError(KEY, "reading DXF needs ezdxf (Debian: apt-get install python3-ezdxf)") from None
+    try:
+        doc = ezdxf.readfile(path)
+    except (IOError, ezdxf.DXFStructureError) as exc:
+        raise DesignError(KEY, f"{path} is not a readable DXF file: {exc}") from None
+    pieces = []
+    for entity in doc.modelspace():
+        kind = entity.dxftype()
+        if kind not in ("LINE", "ARC", "LWPOLYLINE", "POLYLINE", "SPLINE", "CIRCLE"):
+            continue
+        try:
+            pts = np.array([(v.x, v.y) for v in dxf_path.make_path(entity).flattening(tol)], float)
+        except Exception as exc:  # an entity ezdxf cannot convert
+            raise DesignError(KEY, f"{path}: cannot read its {kind} entity ({exc})") from None
+        if len(pts) >= 2:
+            pieces.append(pts)
+    if not pieces:
+        raise DesignError(KEY, f"{path} has no LINE, ARC, LWPOLYLINE, POLYLINE or SPLINE in its model space")
+    return chain(pieces, path).tolist()
+
+
+def chain(pieces, path, gap=None):
+    """One open polyline from pieces that meet end to end (in any order and sense)."""
+    size = max(np.ptp(np.vstack(pieces), axis=0).max(), 1e-12)
+    gap = gap or 1e-6 * size
+    ends = [(p[0], p[-1]) for p in pieces]
+
+    def free(end):
+        """How many other piece ends touch this point."""
+        return sum(np.hypot(*(end - e)) <= gap for pair in ends for e in pair) - 1
+
+    starts = [i for i, (a, b) in enumerate(ends) if free(a) == 0 or free(b) == 0]
+    if len(pieces) > 1 and len(starts) != 2:
+        raise DesignError(KEY, f"{path}: its {len(pieces)} curves do not join into one open outline "
+                          f"({len(starts)} loose ends; they must meet end to end within {gap:.2g} mm)")
+    first = starts[0] if starts else 0
+    seq = pieces[first] if free(ends[first][0]) == 0 or len(pieces) == 1 else pieces[first][::-1]
+    used = {first}
+    out = [seq]
+    while len(used) < len(pieces):
+        tail = out[-1][-1]
+        for i, p in enumerate(pieces):
+            if i in used:
+                continue
+            if np.hypot(*(p[0] - tail)) <= gap:
+                out.append(p[1:])
+                break
+            if np.hypot(*(p[-1] - tail)) <= gap:
+                out.append(p[::-1][1:])
+                break
+        else:
+            raise DesignError(KEY, f"{path}: its curves do not join into one open outline "
+                              f"(a gap after ({tail[0]:.6g}, {tail[1]:.6g}))")
+        used.add(i)
+    return np.vstack(out)
+
+
+def load_points(path, tol):
+    """The points of an outline file (see the module docstring)."""
+    if not isinstance(path, str) or not path:
+        raise DesignError(KEY, "must be the path of a .csv, .json or .dxf file")
+    if not os.path.isfile(path):
+        raise DesignError(KEY, f"no such file: {path}")
+    ext = os.path.splitext(path)[1].lower()
+    try:
+        if ext == ".json":
+            return read_json(path)
+        if ext == ".dxf":
+            return read_dxf(path, tol)
+        return read_csv(path)
+    except OSError as exc:
+        raise DesignError(KEY, f"cannot read {path}: {exc.strerror}") from None
