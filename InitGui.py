@@ -24,4 +24,12 @@ class HarmonicDriveWorkbench(Gui.Workbench):
         return "Gui::PythonWorkbench"
 
 
+def _attach_view_provider(obj):
+    from freecad_harmonic.gui.viewprovider import attach_view_provider
+    attach_view_provider(obj)
+
+
+import freecad_harmonic  # noqa: E402  (light: no FreeCAD or numpy import)
+
+freecad_harmonic.NEW_DRIVE_HOOKS.append(_attach_view_provider)
 Gui.addWorkbench(HarmonicDriveWorkbench())

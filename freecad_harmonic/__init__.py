@@ -5,7 +5,12 @@ Layers: :mod:`freecad_harmonic.core` (numpy/scipy, no FreeCAD),
 (FreeCAD shapes and the feature, headless), and the GUI layer (loaded only with
 the GUI).
 """
-__version__ = "0.1.0"
+__version__ = "0.2.0"
+
+#: functions called with every new Harmonic Drive object; the GUI start-up
+#: (InitGui.py) registers the view provider here, so that the CAD layer never
+#: imports the GUI layer
+NEW_DRIVE_HOOKS = []
 
 
 def make_harmonic_drive(doc=None, **properties):

@@ -10,6 +10,7 @@ import warnings
 
 from .core.design import PARAMS, Design, DesignWarning, read_config
 from .core.errors import DesignError
+from .core.study import DEFAULT_OMEGAS
 from .core.teeth import FORMS
 from .painters import Painters
 
@@ -130,7 +131,10 @@ def cmd_sweep(args):
 def cmd_build(args):
     from .cad import headless
 
-    return headless.main(args)
+    data, cad = design_from_args(args, headless.CAD_KEYS)
+    headless.build(data, cad, args.out, stl=args.stl, flexspline=args.flexspline,
+                   wave_generator_body=args.wave_generator_body)
+    return 0
 
 
 class _Parser(argparse.ArgumentParser):
@@ -160,8 +164,8 @@ def parser():
                         description="Runs the design at each omega* and prints the comparison table; "
                                     "writes DIR/sweep.csv, DIR/sweep.json and DIR/omega_study.png.")
     _add_design_options(sw)
-    sw.add_argument("--omega", type=float, nargs="+", default=[0.8, 1.0, 1.2], metavar="W",
-                    help="omega* values (default 0.8 1.0 1.2)")
+    sw.add_argument("--omega", type=float, nargs="+", default=list(DEFAULT_OMEGAS), metavar="W",
+                    help="omega* values (default " + " ".join(f"{w:g}" for w in DEFAULT_OMEGAS) + ")")
     sw.set_defaults(func=cmd_sweep)
     build = sub.add_parser("build", help="FreeCAD document and STEP/STL of the drive (needs FreeCAD)",
                            epilog=_forms_help(), formatter_class=fmt)

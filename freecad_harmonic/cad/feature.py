@@ -9,8 +9,10 @@ tooth space -> the circular-spline solid. Results are read-only outputs.
 Bad input: the engine's one-line message goes to the report view, the feature is
 marked in error and keeps its last good shape.
 """
+import hashlib
 import json
 import math
+import os
 
 import FreeCAD as App
 import Part
@@ -19,6 +21,7 @@ from ..core import Design, DesignError, run_design
 from ..core.design import PARAMS
 from ..core.kinematics import wave_generator
 from ..core.teeth import FORMS
+from .. import NEW_DRIVE_HOOKS
 from . import bodies, shapes
 
 GROUP = {"module": "Gear", "z_flex": "Gear", "z_circular": "Gear", "omega_star": "Gear",
@@ -26,7 +29,7 @@ GROUP = {"module": "Gear", "z_flex": "Gear", "z_circular": "Gear", "omega_star":
 FORM_NAMES = {"double_arc": "DoubleArc", "tri_arc": "TriArc", "involute": "Involute", "s_tooth": "STooth",
               "custom": "Custom"}
 OUTPUTS = [
-    # property, type, figure key, scale, doc
+    # property, type, figure key, doc
     ("MeshingDepth", "App::PropertyLength", "meshing_depth", "meshing depth at the major axis"),
     ("RootClearanceMajor", "App::PropertyLength", "root_clearance_major",
      "root clearance at the major axis: circular-spline root above the flexspline tip"),
@@ -63,9 +66,13 @@ def design_properties():
     return out
 
 
-def _value(obj, name):
+def value(obj, name):
+    """A property's plain value (mm and deg for quantities)."""
     v = getattr(obj, name)
     return v.Value if hasattr(v, "Value") else v
+
+
+
 
 
 class HarmonicDrive:
@@ -178,9 +185,9 @@ class HarmonicDrive:
         for name, _, _, path in design_properties():
             if path[0] == "tooth":
                 if path[1] == form:
-                    tooth[path[2]] = float(_value(obj, name))
+                    tooth[path[2]] = float(value(obj, name))
             else:
-                data[path[0]] = _value(obj, name)
+                data[path[0]] = value(obj, name)
         if form == "custom":
             if getattr(obj, "CustomSketch", None) is not None:
                 tooth["points"] = sketch_points(obj.CustomSketch)
@@ -192,20 +199,20 @@ class HarmonicDrive:
     def _bodies(self, obj, result):
         d = result.design
         wg = wave_generator(d)
-        width = _value(obj, "FaceWidth")
+        width = value(obj, "FaceWidth")
         progress = self.progress(obj, d)
         if obj.ShowFlexspline:
-            key = (id(result), progress, obj.FlexsplineDeformed, _value(obj, "RimThickness"), width)
+            key = (id(result), progress, obj.FlexsplineDeformed, value(obj, "RimThickness"), width)
             if getattr(self, "_fs_key", None) != key:
                 shape = bodies.flexspline(d, wg, result.outline, self.tooth_curve(result), width,
-                                          _value(obj, "RimThickness"), progress, obj.FlexsplineDeformed)
+                                          value(obj, "RimThickness"), progress, obj.FlexsplineDeformed)
                 set_body(obj, "FlexsplineBody", "Flexspline", shape)
                 self._fs_key = key
         if obj.ShowWaveGenerator:
-            key = (id(result), progress, _value(obj, "RimThickness"), _value(obj, "BearingThickness"), width)
+            key = (id(result), progress, value(obj, "RimThickness"), value(obj, "BearingThickness"), width)
             if getattr(self, "_wg_key", None) != key:
-                shape = bodies.wave_generator(d, wg, result.outline, width, _value(obj, "RimThickness"),
-                                              _value(obj, "BearingThickness"), progress)
+                shape = bodies.wave_generator(d, wg, result.outline, width, value(obj, "RimThickness"),
+                                              value(obj, "BearingThickness"), progress)
                 set_body(obj, "WaveGeneratorBody", "WaveGenerator", shape)
                 self._wg_key = key
         for child in (body(obj, "FlexsplineBody"), body(obj, "WaveGeneratorBody")):
@@ -216,7 +223,7 @@ class HarmonicDrive:
     def progress(obj, design):
         """Wave-generator progress s (rad) for the major axis at WaveGeneratorAngle:
         the major axis sits at (Z_F / Z_R) s (see core.flexspline)."""
-        return math.radians(_value(obj, "WaveGeneratorAngle")) * design.z_circular / design.z_flex
+        return math.radians(value(obj, "WaveGeneratorAngle")) * design.z_circular / design.z_flex
 
     def tooth_curve(self, result):
         """B-spline of the flexspline tooth (cached with the engine result)."""
@@ -238,12 +245,12 @@ class HarmonicDrive:
         local = obj.Shape.copy()
         local.Placement = App.Placement()
         return bodies.interference_volume(local, d, wave_generator(d), result.outline,
-                                          self.tooth_curve(result), _value(obj, "FaceWidth"), progress)
+                                          self.tooth_curve(result), value(obj, "FaceWidth"), progress)
 
     def result(self, obj):
         """The engine result for the object's current design (cached on the design)."""
         data = self.design_dict(obj)
-        key = json.dumps(data, sort_keys=True)
+        key = json.dumps(data, sort_keys=True) + _file_stamp(data)
         cache = getattr(self, "_cache", None)
         if cache and cache[0] == key:
             return cache[1]
@@ -259,9 +266,9 @@ class HarmonicDrive:
             # the one message FreeCAD reports; the feature is marked, the shape stays
             raise RuntimeError(f"{obj.Label}: {exc}") from None
         d = result.design
-        outer = _value(obj, "OuterDiameter") or 2 * (d.r_g + max(8 * d.module, 0.1 * d.r_g))
+        outer = value(obj, "OuterDiameter") or 2 * (d.r_g + max(8 * d.module, 0.1 * d.r_g))
         update_sketch(obj, result)
-        solid = shapes.circular_spline(result.pieces, d.z_circular, outer, _value(obj, "FaceWidth"))
+        solid = shapes.circular_spline(result.pieces, d.z_circular, outer, value(obj, "FaceWidth"))
         solid.Placement = obj.Placement
         obj.Shape = solid
         self._bodies(obj, result)
@@ -269,6 +276,16 @@ class HarmonicDrive:
         for name, _, key, _ in OUTPUTS:
             setattr(obj, name, float(f[key]))
         obj.Status = "ok"
+
+
+def _file_stamp(data):
+    """The content hash of a custom points file: the cache follows the file's content,
+    not its name (an edited file updates the drive on the next recompute)."""
+    path = data.get("tooth", {}).get("file")
+    if not isinstance(path, str) or not os.path.isfile(path):
+        return ""
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()
 
 
 def _output(obj, name):
@@ -377,9 +394,8 @@ def make_harmonic_drive(doc=None, name="HarmonicDrive", **properties):
     doc = doc or App.ActiveDocument or App.newDocument()
     obj = doc.addObject("Part::FeaturePython", name)
     HarmonicDrive(obj)
-    if App.GuiUp:  # the GUI layer is imported only when the GUI is up
-        from ..gui.viewprovider import attach_view_provider
-        attach_view_provider(obj)
+    for hook in NEW_DRIVE_HOOKS:  # the GUI's view provider, when the GUI registered it
+        hook(obj)
     for key, value in properties.items():
         setattr(obj, key, value)
     doc.recompute()

@@ -15,56 +15,60 @@ from . import freecad_path
 CAD_KEYS = ("face_width", "outer_diameter")
 
 
-def main(args):
-    from ..cli import design_from_args
+def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator_body=False):
+    """Build the drive of a design dict (the JSON contract) and write its files into
+    ``out`` (atomically: a failed build leaves an existing folder as it was).
+    ``cad`` holds the CAD-only keys (CAD_KEYS). Returns the paths written."""
     from ..core import Design
-    from ..report import files, profile_export
+    from ..report import files, outputs, profile_export
 
-    data, cad = design_from_args(args, CAD_KEYS)
+    cad = cad or {}
     Design.from_dict(data)  # bad input fails here, before FreeCAD starts
     tooth = data.get("tooth", {})
     if tooth.get("form") == "custom" and "file" not in tooth:
         raise DesignError("tooth.file", "build takes a custom tooth from a file (\"file\": path)")
     for key, value in cad.items():
-        if not isinstance(value, (int, float)) or value < 0:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= 0 \
+                or value == float("inf"):
             raise DesignError(key, f"{value!r}: allowed a length >= 0 mm")
+    staging = outputs.Staging(out)
     App = freecad_path.ensure()
     from .feature import make_harmonic_drive, properties_from_design
 
-    os.makedirs(args.out, exist_ok=True)
     doc = App.newDocument("HarmonicDrive")
-    props = properties_from_design(data, cad)
-    props["ShowFlexspline"] = bool(args.flexspline)
-    props["ShowWaveGenerator"] = bool(args.wave_generator_body)
-    obj = make_harmonic_drive(doc, **props)
-    if obj.Status != "ok" or obj.Shape.isNull():
-        raise DesignError("design", obj.Status)
-    fcstd = os.path.join(args.out, "drive.FCStd")
-    doc.saveAs(fcstd)
-    step = os.path.join(args.out, "circular_spline.step")
-    obj.Shape.exportStep(step)
-    result = obj.Proxy.result(obj)
-    written = [fcstd]
-    bodies = [("circular_spline", obj)]
-    for flag, prop, name in ((args.flexspline, "FlexsplineBody", "flexspline"),
-                             (args.wave_generator_body, "WaveGeneratorBody", "wave_generator")):
-        if flag:
-            bodies.append((name, doc.getObject(getattr(obj, prop))))
-    for name, body in bodies:
-        step = os.path.join(args.out, f"{name}.step")
-        body.Shape.exportStep(step)
-        written.append(step)
-        if args.stl:
-            stl = os.path.join(args.out, f"{name}.stl")
-            export_stl(body.Shape, stl, result.design.module)
-            written.append(stl)
-    written += list(files.write_envelope_outputs(result, args.out).values())
-    written += list(profile_export.export(result, args.out, obj.Shape.BoundBox.XMax).values())
-    print(f"circular spline: {len(obj.Shape.Faces)} faces, volume {obj.Shape.Volume:.3f} mm^3, "
-          f"valid {obj.Shape.isValid()}")
-    print("wrote " + ", ".join(os.path.basename(p) for p in written) + f" in {os.path.abspath(args.out)}")
-    App.closeDocument(doc.Name)
-    return 0
+    try:
+        props = properties_from_design(data, cad)
+        props["ShowFlexspline"] = bool(flexspline)
+        props["ShowWaveGenerator"] = bool(wave_generator_body)
+        obj = make_harmonic_drive(doc, **props)
+        if obj.Status != "ok" or obj.Shape.isNull():
+            raise DesignError("design", obj.Status)
+        result = obj.Proxy.result(obj)
+        with staging as tmp:
+            fcstd = os.path.join(tmp, "drive.FCStd")
+            doc.saveAs(fcstd)
+            written = [fcstd]
+            parts = [("circular_spline", obj)]
+            for flag, prop, name in ((flexspline, "FlexsplineBody", "flexspline"),
+                                     (wave_generator_body, "WaveGeneratorBody", "wave_generator")):
+                if flag:
+                    parts.append((name, doc.getObject(getattr(obj, prop))))
+            for name, body in parts:
+                step = os.path.join(tmp, f"{name}.step")
+                body.Shape.exportStep(step)
+                written.append(step)
+                if stl:
+                    path = os.path.join(tmp, f"{name}.stl")
+                    export_stl(body.Shape, path, result.design.module)
+                    written.append(path)
+            written += list(files.write_envelope_outputs(result, tmp).values())
+            written += list(profile_export.export(result, tmp, obj.Shape.BoundBox.XMax).values())
+        print(f"circular spline: {len(obj.Shape.Faces)} faces, volume {obj.Shape.Volume:.3f} mm^3, "
+              f"valid {obj.Shape.isValid()}")
+        print("wrote " + ", ".join(os.path.basename(p) for p in written) + f" in {staging.out}")
+    finally:
+        App.closeDocument(doc.Name)
+    return [os.path.join(staging.out, os.path.basename(p)) for p in written]
 
 
 def export_stl(shape, path, module):

@@ -63,7 +63,6 @@ PARAMS = [
     Param("extraction", "polar", "", "envelope extraction (cartesian: the classic max-Y per X, for comparison)",
           kind=str, choices=("polar", "cartesian")),
 ]
-PARAM_BY_KEY = {p.key: p for p in PARAMS}
 
 
 def _ellipse_b(a, r_m):
@@ -108,10 +107,6 @@ class Design(_Fields):
             object.__setattr__(self, key, value)
         object.__setattr__(self, "tooth", _check_tooth(self.tooth, SAMPLING * self.module))
         self.validate()
-
-    @classmethod
-    def from_json(cls, path):
-        return cls.from_dict(read_config(path))
 
     def replace(self, **changes):
         """A new, validated design with some values changed (JSON keys)."""

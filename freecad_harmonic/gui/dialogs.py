@@ -151,9 +151,9 @@ class MeshingAnimation(QtGui.QDialog):
         self.curve = obj.Proxy.tooth_curve(self.result)
         from ..core.fitting import evaluate
         self.tooth = evaluate(self.curve, np.linspace(0, 1, 120))
-        rim = feature._value(obj, "RimThickness") or 0.01 * d.module * d.z_flex
+        rim = feature.value(obj, "RimThickness") or 0.01 * d.module * d.z_flex
         self.race = self.result.outline[:, 1].min() - rim
-        self.width = feature._value(obj, "FaceWidth")
+        self.width = feature.value(obj, "FaceWidth")
         self.root = coin.SoSeparator()
         self.root.addChild(self._placement(coin))
         self.coords = coin.SoCoordinate3()

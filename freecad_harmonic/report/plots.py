@@ -17,6 +17,7 @@ from matplotlib import colormaps
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
+from ..core.design import OMEGA_WINDOW
 from ..core.figures import working_rays
 from ..core.fitting import evaluate
 
@@ -181,7 +182,7 @@ def draw_omega(fig, results, rows):
     ax1.plot(om, [r["max_meshing_out_gap"] * 1e3 for r in rows], "s-", label="largest meshing-out gap [um]")
     ax1.set_xlabel("omega*")
     ax1.set_ylabel("um")
-    ax1.axvspan(0.8, 1.2, color="tab:green", alpha=0.08, label="recommended window")
+    ax1.axvspan(*OMEGA_WINDOW, color="tab:green", alpha=0.08, label="recommended window")
     ax2 = ax1.twinx()
     ax2.plot(om, [r["teeth_in_contact"] for r in rows], "^-", color="tab:red", label="tooth pairs in contact")
     ax2.set_ylabel("tooth pairs in contact (per flank)")

@@ -223,3 +223,15 @@ def test_sharp_custom_tooth_gives_a_valid_solid_with_split_flanks(doc, tmp_path)
     assert len(splines) == len(result.pieces) - 2 > 2  # one edge per smooth flank piece
     assert drive.MinClearance.Value == pytest.approx(result.figures["min_clearance"], rel=1e-9)
     assert drive.MinClearance.Value > 0
+
+
+def test_cache_follows_the_points_file_content(doc, tmp_path):
+    from freecad_harmonic.cad import make_harmonic_drive
+    pts = tmp_path / "t.csv"
+    pts.write_text("-0.30,-0.18\n-0.20,-0.18\n-0.09,0.16\n0.09,0.16\n0.20,-0.18\n0.30,-0.18\n")
+    drive = make_harmonic_drive(doc, ToothForm="custom", CustomPoints=str(pts))
+    before = drive.Shape.Volume
+    pts.write_text("-0.30,-0.18\n-0.20,-0.18\n-0.08,0.16\n0.08,0.16\n0.20,-0.18\n0.30,-0.18\n")  # thinner tip
+    drive.touch()
+    doc.recompute()
+    assert drive.Status == "ok" and drive.Shape.Volume != pytest.approx(before, rel=1e-9)
