@@ -8,7 +8,8 @@ import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
-from ..cad.feature import value, design_properties, properties_from_design
+from ..cad.feature import design_properties, properties_from_design
+from ..cad.feature import value as property_value
 from ..core import Design, DesignError, run_design
 from ..core.teeth import FORMS
 from ..report import plots
@@ -44,7 +45,7 @@ class HarmonicDriveTaskPanel:
                     groups[group] = gbox
                     outer.addWidget(gbox)
                 layout = groups[group].layout()
-            widget = self._widget(param, value(obj, name))
+            widget = self._widget(param, property_value(obj, name))
             widget.setToolTip(f"{param.doc} ({param.range_text()})")
             layout.addRow(path[-1] if path[0] == "tooth" else name, widget)
             self.fields[name] = (widget, param, path)
@@ -187,7 +188,7 @@ class HarmonicDriveTaskPanel:
         doc = self.obj.Document
         doc.openTransaction("Edit harmonic drive")
         for name, value in props.items():
-            current = value(self.obj, name)
+            current = property_value(self.obj, name)
             if current != value:
                 setattr(self.obj, name, value)
         doc.commitTransaction()

@@ -1,4 +1,5 @@
-"""Write the engine's results: envelope.csv, profile.csv, report.json, sweep tables."""
+"""Write the engine's results: envelope.csv, profile.csv, flexspline_tooth.csv (the
+outline that was swept, tooth frame, mm), report.json, sweep tables."""
 import csv
 import json
 import math
@@ -48,11 +49,14 @@ def write_json(path, data):
 
 
 def write_envelope_outputs(result, out_dir):
-    """envelope.csv, profile.csv and report.json of one result; returns their paths."""
+    """envelope.csv, profile.csv, flexspline_tooth.csv and report.json of one result;
+    returns their paths."""
     os.makedirs(out_dir, exist_ok=True)
-    paths = {name: os.path.join(out_dir, name) for name in ("envelope.csv", "profile.csv", "report.json")}
+    names = ("envelope.csv", "profile.csv", "flexspline_tooth.csv", "report.json")
+    paths = {name: os.path.join(out_dir, name) for name in names}
     write_points(paths["envelope.csv"], result.envelope_points())
     write_points(paths["profile.csv"], result.profile)
+    write_points(paths["flexspline_tooth.csv"], result.outline)  # the swept outline, tooth frame
     write_json(paths["report.json"], result.report())
     return paths
 

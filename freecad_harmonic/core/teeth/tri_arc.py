@@ -25,25 +25,13 @@ import numpy as np
 from ..errors import DesignError
 from ..params import Param
 from .double_arc import PARAMS as DOUBLE_ARC_PARAMS
-from .double_arc import build_arcs
+from .double_arc import _circle_circle, build_arcs
 from .geometry import arc
 
 PARAMS = DOUBLE_ARC_PARAMS + [
     Param("r3", 2.0, "m", "middle (transition) arc radius / m, convex; large values approach the double arc",
           low=0.5, high=1000.0),
 ]
-
-
-def _circle_circle(c0, r0, c1, r1):
-    d = np.subtract(c1, c0)
-    dist = np.hypot(*d)
-    if dist == 0 or dist > r0 + r1 or dist < abs(r0 - r1):
-        return None
-    a = (r0 ** 2 - r1 ** 2 + dist ** 2) / (2 * dist)
-    h = np.sqrt(max(r0 ** 2 - a ** 2, 0.0))
-    mid = np.asarray(c0) + a * d / dist
-    perp = np.array([-d[1], d[0]]) / dist
-    return mid + h * perp, mid - h * perp
 
 
 def middle_arc(r3, tol):
