@@ -36,7 +36,12 @@ def test_freecadcmd_finds_the_workbench(tmp_path):
                       "md = FreeCAD.Metadata(freecad_harmonic.__file__.rsplit('/', 2)[0] + '/package.xml')\n"
                       "print('FOUND', md.Name, md.Version)\n")
     proc = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, env=env, timeout=120)
-    assert "FOUND Harmonic Drive 0.1.0" in proc.stdout + proc.stderr
+    import xml.etree.ElementTree as ET
+    import freecad_harmonic
+    xml_version = ET.parse(os.path.join(os.path.dirname(os.path.dirname(freecad_harmonic.__file__)),
+                                        "package.xml")).getroot().find("{*}version").text
+    assert xml_version == freecad_harmonic.__version__
+    assert f"FOUND Harmonic Drive {xml_version}" in proc.stdout + proc.stderr
 
 
 @pytest.mark.skipif(shutil.which("freecadcmd") is None, reason="freecadcmd not installed")
