@@ -165,8 +165,12 @@ def draw_deviation(fig, result):
 
 
 def draw_omega(fig, results, rows):
+    """The study's picture; refused designs (None results, rows without figures) are
+    left out of it (the table says why)."""
+    kept = [(res, row) for res, row in zip(results, rows) if res is not None]
+    results, rows = [k[0] for k in kept], [k[1] for k in kept]
     ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.3, 1]})
-    colors = colormaps["plasma"](np.linspace(0.1, 0.85, len(results)))
+    colors = colormaps["plasma"](np.linspace(0.1, 0.85, max(len(results), 1)))
     for res, col in zip(results, colors):
         y0 = res.design.r_g
         env = res.envelope_points()
@@ -176,7 +180,8 @@ def draw_omega(fig, results, rows):
     ax0.set_xlabel("X_G [mm]")
     ax0.set_ylabel("Y_G - r_G [mm]")
     ax0.set_title("envelopes (solid) and final profiles (dashed)", fontsize=9)
-    ax0.legend(fontsize=8)
+    if results:
+        ax0.legend(fontsize=8)
     om = [r["omega_star"] for r in rows]
     ax1.plot(om, [r["meshing_depth"] * 1e3 for r in rows], "o-", label="meshing depth [um]")
     ax1.plot(om, [r["max_meshing_out_gap"] * 1e3 for r in rows], "s-", label="largest meshing-out gap [um]")

@@ -157,3 +157,11 @@ def test_a_killed_run_leaves_the_previous_results(tmp_path, sig, code):
     assert len(err.strip().splitlines()) == 1 and "nothing was written" in err and "Traceback" not in err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     assert not [p for p in tmp_path.iterdir() if ".partial-" in p.name]
+
+
+def test_a_sweep_keeps_going_past_a_refused_value(tmp_path):
+    proc = _cli(tmp_path, "sweep", "--omega", "0.9", "1e-9", "--out", str(tmp_path / "s"))
+    assert proc.returncode == 0, proc.stderr
+    rows = json.loads((tmp_path / "s" / "sweep.json").read_text())
+    assert rows[0]["verdict"] == "inside window" and rows[1]["verdict"].startswith("refused: omega_star")
+    assert rows[1]["meshing_depth"] is None and (tmp_path / "s" / "omega_study.png").stat().st_size > 10000
