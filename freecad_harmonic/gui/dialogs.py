@@ -115,7 +115,8 @@ class OmegaStudyDialog(QtGui.QDialog):
         for i, r in enumerate(self.rows):
             for j, k in enumerate(keys):
                 v = r[k]
-                text = v if isinstance(v, str) else (f"{int(v)}" if k == "contact_positions" else f"{v * scale[k]:.3f}")
+                text = v if isinstance(v, str) else "-" if v is None else \
+                    (f"{int(v)}" if k == "contact_positions" else f"{v * scale[k]:.3f}")
                 self.table.setItem(i, j, QtGui.QTableWidgetItem(text))
         self.table.resizeColumnsToContents()
         self.plot.draw(plots.draw_omega, self.results, self.rows)
