@@ -153,7 +153,8 @@ class Design(_Fields):
         if not lo <= self.omega_star <= hi:
             warnings.warn(f"omega_star = {self.omega_star:g} is outside the recommended window {lo} <= omega* <= {hi}: "
                           "expect interference (below) or a risk of jumping (above)", DesignWarning, stacklevel=4)
-        self.outline()  # the tooth form must give a geometry
+        # the tooth form must give a geometry; built once, kept for outline()
+        object.__setattr__(self, "_outline", self._build_outline())
 
     # ---- derived values -----------------------------------------------------------
     @property
@@ -208,7 +209,11 @@ class Design(_Fields):
                             SAMPLING * self.module)
 
     def outline(self):
-        """The flexspline tooth outline (n, 2) in the neutral-layer frame, mm."""
+        """The flexspline tooth outline (n, 2) in the neutral-layer frame, mm (a copy of
+        the one checked when the design was made)."""
+        return self._outline.copy()
+
+    def _build_outline(self):
         form = self.tooth["form"]
         params = {k: v for k, v in self.tooth.items() if k != "form"}
         return build_outline(self.tooth_context(), form, params)
