@@ -58,6 +58,7 @@ class Painters:
                 pickle.dump(job, fh, protocol=pickle.HIGHEST_PROTOCOL)
             with os.fdopen(write, "wb") as fh:
                 fh.write(where.encode())
+            self.children[k] = (pid, None)  # closed: never close that number again
 
     def wait(self):
         """Wait for the children; OSError names the figures that failed."""
@@ -69,9 +70,7 @@ class Painters:
     def cancel(self):
         """End the children that got no job (a failed run); they write nothing."""
         for pid, write in self.children:
-            try:
+            if write is not None:
                 os.close(write)
-            except OSError:  # already handed over
-                pass
             os.waitpid(pid, 0)
         self.children = []

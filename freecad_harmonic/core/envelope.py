@@ -221,15 +221,15 @@ WINDOW_MARGIN = 2
 WINDOW_MAX = 48
 
 
-def _candidates(hits, skip=0.0):
-    """(k, i): the sampled local maxima in phi of each ray i that may hold its true
+def _candidates(hits, best, skip=0.0):
+    """(k, i): the sampled local maxima in phi of each ray i (best: each ray's largest
+    sample) that may hold its true
     maximum. A concave maximum between the neighbours of sample k lies below
     hits[k] + rise, rise = max(hits[k] - hits[k-1], hits[k] - hits[k+1]) over the
     neighbours that hit the ray; a sample is kept when that bound reaches the ray's
     best sample, and when its rise exceeds ``skip`` (else the sample is within
     ``skip`` of the maximum already). A lone hit (no neighbour) is always kept."""
     p, n = hits.shape
-    best = hits.max(axis=0)
     pad = np.full((1, n), -np.inf)
     ext = np.vstack([pad, hits, pad])
     local = (hits >= ext[:-2]) & (hits >= ext[2:]) & (hits > -np.inf)
@@ -270,7 +270,7 @@ def refine(outline, table, phi, hits, who, theta, period, skip=0.0):
     s = len(outline) - 1
     best_k = np.argmax(hits, axis=0)
     r_out, phi_out = hits[best_k, np.arange(n)], phi[best_k]
-    k, i = _candidates(hits, skip)
+    k, i = _candidates(hits, r_out, skip)
     if not len(k):
         return r_out, phi_out
     code = who[k, i]

@@ -29,6 +29,7 @@ All lengths in mm, angles in degrees.
 import numpy as np
 
 from .envelope import polar_hits
+from .fitting import normal_factor
 from .verify import profile_radius
 
 #: every how many envelope rays the meshing-out gap is measured
@@ -55,7 +56,7 @@ def meshing_out_gap(design, phi, X, Y, space, graph, phi_end):
     rays = space.theta[::GAP_EVERY]
     hits = polar_hits(X[window], Y[window], rays, design.pitch_angle)
     r_cs = np.interp(rays, theta_p, r_p)
-    normal = r_cs / np.sqrt(r_cs ** 2 + np.interp(rays, theta_p, slope_p) ** 2)
+    normal = normal_factor(r_cs, np.interp(rays, theta_p, slope_p))
     gaps = ((r_cs[None, :] - hits) * normal[None, :]).min(axis=1)
     return float(gaps.max()), float(phi[exit_k])
 

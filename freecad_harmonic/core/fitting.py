@@ -59,6 +59,12 @@ def check_parameters(u):
     return out
 
 
+def normal_factor(r, slope):
+    """r / sqrt(r^2 + r'^2): turns a radial gap of a polar curve r(theta) with slope
+    r' = dr/dtheta into its normal distance (first order)."""
+    return r / np.sqrt(r ** 2 + slope ** 2)
+
+
 class PolarTarget:
     """A target polyline as a polar graph r(theta) (theta clockwise from +Y)."""
 
@@ -83,7 +89,7 @@ class PolarTarget:
         folded = np.concatenate([[False], steps < -span])
         r_t = np.interp(theta, self.theta, self.r)
         slope = np.interp(theta, self.theta, self.slope)
-        dev = (r - r_t) * r_t / np.sqrt(r_t ** 2 + slope ** 2)
+        dev = (r - r_t) * normal_factor(r_t, slope)
         dev[bad | folded] = np.inf
         return dev
 

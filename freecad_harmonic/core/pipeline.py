@@ -22,7 +22,7 @@ from .envelope import Boundary
 from .errors import DesignError
 from .figures import meshing_figures
 from .kinematics import TabulatedPose, place, wave_generator
-from .toothspace import tooth_radius, tooth_space
+from .toothspace import minor_axis_tip, tip_circle, tooth_space
 
 FIT_METHODS = ("bspline", "polynomial", "interpolating")
 #: a ray's sampled maximum is refined over continuous phi unless its neighbours bound
@@ -175,8 +175,7 @@ def run_design(design, progress=None):
     skip = ENVELOPE_SKIP * design.module
     boundary = envelope.polar_boundary(X, Y, period, design.rays + 1, outline, table, phi, skip)
     # the tooth space follows the envelope above the tip circle (toothspace.tooth_space)
-    tip = max(tooth_radius(outline, wg, np.pi / 2), tooth_radius(outline, wg, -np.pi / 2), boundary.r[0],
-              boundary.r[-1]) + design.tip_clearance * design.module
+    tip = tip_circle(design, minor_axis_tip(outline, wg), (boundary.r[0], boundary.r[-1]))
     boundary = envelope.densify_steep(boundary, X, Y, period, outline, table, phi, skip, design.module,
                                       above=tip - 0.01 * design.module)
     done("envelope")

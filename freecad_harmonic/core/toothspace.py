@@ -54,6 +54,19 @@ def tooth_radius(outline, wg, phi):
     return float(np.hypot(X, Y).max())
 
 
+def minor_axis_tip(outline, wg):
+    """Largest radius of the flexspline tooth at the minor axis (either side), mm."""
+    return max(tooth_radius(outline, wg, np.pi / 2), tooth_radius(outline, wg, -np.pi / 2))
+
+
+def tip_circle(design, tip_minor, r_ends):
+    """The circular spline's tip circle (mm): it must clear the flexspline tip at the
+    minor axis and whatever passes under the middle of the circular-spline tooth (the
+    boundary at the pitch ends, ``r_ends``: the root lands near the major axis), by
+    c_tip m."""
+    return max(tip_minor, *r_ends) + design.tip_clearance * design.module
+
+
 def outward_normals(x, y):
     """Outward unit normals of a boundary traversed with theta increasing (clockwise)."""
     tx, ty = np.gradient(x), np.gradient(y)
@@ -185,13 +198,11 @@ def tooth_space(design, boundary, outline, wg, band=0.0):
     """
     m = design.module
     tip_major = tooth_radius(outline, wg, 0.0)
-    tip_minor = max(tooth_radius(outline, wg, np.pi / 2), tooth_radius(outline, wg, -np.pi / 2))
+    tip_minor = minor_axis_tip(outline, wg)
     clearance = design.root_clearance * m
     theta = boundary.theta
     dilated = dilate(theta, boundary.r, design.backlash + band, design.pitch_angle)
-    # the tip must clear the flexspline tip at the minor axis and whatever else passes
-    # under the middle of the circular-spline tooth (the root lands near the major axis)
-    r_tip = max(tip_minor, dilated[0], dilated[-1]) + design.tip_clearance * m
+    r_tip = tip_circle(design, tip_minor, (dilated[0], dilated[-1]))
     n = len(dilated)
     mid = slice(n // 4, n - n // 4)
     top = np.flatnonzero(dilated[mid] >= dilated[mid].max() - 1e-6 * m)

@@ -23,6 +23,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from .fitting import normal_factor
 from .profile import polar, sample
 
 #: the largest penetration or band excess the engine accepts, in multiples of m
@@ -59,7 +60,7 @@ def check(design, parts, rays, r_env, phi_env, r_target, flank_range, tolerance,
     theta_p, r_p, slope_p = graph
     r_cs = np.interp(rays, theta_p, r_p)
     slope = np.interp(rays, theta_p, slope_p)
-    normal = r_cs / np.sqrt(r_cs ** 2 + slope ** 2)
+    normal = normal_factor(r_cs, slope)
     gap = (r_cs - r_env) * normal
     worst = int(np.argmin(gap))
     on_flank = (rays > flank_range[0]) & (rays < flank_range[1])
