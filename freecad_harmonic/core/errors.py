@@ -17,3 +17,21 @@ class DesignError(ValueError):
 class DesignWarning(UserWarning):
     """A valid design outside the recommended range, or an input the core changed to
     use it (a trimmed outline); printed as one line."""
+
+
+class Refusal(DesignError):
+    """A valid design the engine will not vouch for; ``finding`` says which kind:
+
+    - ``"no_mesh"``: the teeth do not mesh (meshing depth <= 0, a flank without
+      contact, a tooth space shallower than the tip circle);
+    - ``"interference"``: the flexspline tooth penetrates the final curves beyond the
+      check's limit, or is too wide for the circular-spline pitch;
+    - ``"unverified"``: the final curves leave their band or fold back (the fit
+      cannot follow the envelope).
+
+    The design verdict (:mod:`.verdict`) turns each into a failing finding.
+    """
+
+    def __init__(self, parameter, message, finding):
+        self.finding = finding
+        super().__init__(parameter, message)

@@ -13,8 +13,14 @@ All lengths in mm, angles in degrees.
   continuous phi, :func:`.envelope.refine`: for a smooth part of the tooth the
   point where the envelope equation holds, for a corner the point its path
   reaches), so those angles are the wave-generator angles of contact.
-  contact_range: their extent; contact_positions: how many of the simulated
-  positions lie in it; teeth_in_contact = 2 waves x Z_F x (range width) / 360 deg.
+  contact_range: their extent [first, last]; contact_positions: how many of the
+  simulated positions hold one of them. contact_width: the part of the range where
+  the tooth is really in contact: the sorted forming angles are split wherever two
+  neighbours are more than 1.5 sampling steps apart (no position between them forms
+  the flank, so the tooth is off the profile there), and the extents of the runs
+  are summed; a flank formed over a continuous run of phi has width = range, a tip
+  that grazes the profile once at a far angle adds nothing.
+  teeth_in_contact = 2 waves x Z_F x contact_width / 360 deg.
 - min_clearance: the true smallest clearance between the final curves and the
   flexspline tooth at any wave-generator angle (:mod:`.verify`); negative =
   interference.
@@ -22,6 +28,11 @@ All lengths in mm, angles in degrees.
   flexspline tip drops below the tip circle (phi_exit), the largest of the
   per-position smallest gaps: how loose the tooth is before it disengages (risk of
   jumping).
+- teeth_in_contact, contact_width_deg (top level): the smaller of the two flanks'
+  (an asymmetric tooth meshes as well as its weaker flank).
+- flexspline_tooth_height: h = largest minus smallest radius of the tooth outline
+  about the undeformed flexspline centre (tip circle to root circle for the built-in
+  forms): the scale of the jumping-risk thresholds (:mod:`.verdict`).
 - double_contact_positions: simulated positions whose tooth forms both working flanks.
 - fit_max_deviation: largest normal deviation of the final flank curves from their
   target, measured along the curves and on the rays the fit did not see.
@@ -61,7 +72,23 @@ def meshing_out_gap(design, phi, X, Y, space, graph, phi_end):
     return float(gaps.max()), float(phi[exit_k])
 
 
-def meshing_figures(design, phi, X, Y, boundary, space, parts, check):
+def contact_width(angles, step, join=1.5):
+    """Summed extent (rad) of the runs of sorted ``angles`` whose neighbours are at
+    most ``join`` sampling steps apart (see the module docstring)."""
+    if angles.size < 2:
+        return 0.0
+    a = np.sort(angles)
+    d = np.diff(a)
+    return float(d[d <= join * step].sum())
+
+
+def tooth_height(outline, r_m):
+    """h (mm): radial extent of the outline about the flexspline centre (0, -r_m)."""
+    radius = np.hypot(outline[:, 0], outline[:, 1] + r_m)
+    return float(radius.max() - radius.min())
+
+
+def meshing_figures(design, outline, phi, X, Y, boundary, space, parts, check):
     flanks, formed = {}, {}
     masks = dict(zip(("left", "right"), working_rays(boundary, space)))
     step = phi[1] - phi[0]
@@ -71,9 +98,10 @@ def meshing_figures(design, phi, X, Y, boundary, space, parts, check):
             lo, hi = float(np.degrees(angles.min())), float(np.degrees(angles.max()))
         else:
             lo = hi = None
-        width = hi - lo if angles.size else 0.0
+        width = float(np.degrees(contact_width(angles, step)))
         positions = set(np.round((angles - phi[0]) / step).astype(int).tolist())
         flanks[name] = {"contact_range_deg": [lo, hi], "contact_width_deg": width,
+                        "contact_span_deg": hi - lo if angles.size else 0.0,
                         "contact_positions": len(positions),
                         "teeth_in_contact": 2 * design.z_flex * width / 360.0,
                         "working_rays": int(sel.sum())}
@@ -91,6 +119,9 @@ def meshing_figures(design, phi, X, Y, boundary, space, parts, check):
         "circular_spline_tip_radius": space.r_tip,
         "circular_spline_root_radius": space.r_root,
         "flanks": flanks,
+        "teeth_in_contact": min(f["teeth_in_contact"] for f in flanks.values()),
+        "contact_width_deg": min(f["contact_width_deg"] for f in flanks.values()),
+        "flexspline_tooth_height": tooth_height(outline, design.r_m),
         "min_clearance": check.min_clearance,
         "min_clearance_phi_deg": float(np.degrees(check.phi)),
         "min_clearance_theta_deg": float(np.degrees(check.theta)),

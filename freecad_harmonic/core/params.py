@@ -30,7 +30,8 @@ class Param:
             return "one of " + ", ".join(repr(c) for c in self.choices)
         lo = "" if self.low is None else f"{self.low:g} {'<' if self.low_open else '<='} "
         hi = "" if self.high is None else f" {'<' if self.high_open else '<='} {self.high:g}"
-        unit = {"": "", "1": "", "m": " (multiples of the module)"}.get(self.unit, f" {self.unit}")
+        unit = {"": "", "1": "", "m": " (multiples of the module)", "h": " (fractions of the flexspline tooth height)",
+                "Z_F": " (share of the flexspline teeth)"}.get(self.unit, f" {self.unit}")
         kind = "an integer" if self.kind is int else "a number"
         if not lo and not hi:
             return kind

@@ -19,7 +19,7 @@ import numpy as np
 
 from . import envelope, fitting, profile, verify
 from .envelope import Boundary
-from .errors import DesignError
+from .errors import Refusal
 from .figures import meshing_figures
 from .kinematics import TabulatedPose, place, wave_generator
 from .toothspace import minor_axis_tip, tip_circle, tooth_space
@@ -197,11 +197,13 @@ def run_design(design, progress=None):
     if not chosen.ok:
         hint = "choose fit_method bspline" if design.fit_method != "bspline" else \
             "lower fit_tolerance or raise rays"
-        raise DesignError("fit_method" if design.fit_method != "bspline" else "fit_tolerance",
-                          f"{design.fit_method} fit refused: {chosen.reason}; {hint}")
+        kind = "interference" if chosen.min_clearance is not None and \
+            chosen.min_clearance < -chosen.penetration_limit else "unverified"
+        raise Refusal("fit_method" if design.fit_method != "bspline" else "fit_tolerance",
+                      f"{design.fit_method} fit refused: {chosen.reason}; {hint}", kind)
     parts = parts_of[design.fit_method]
     done("check")
-    figures = meshing_figures(design, phi, X, Y, boundary, space, parts, chosen)
+    figures = meshing_figures(design, outline, phi, X, Y, boundary, space, parts, chosen)
     _refuse_no_mesh(design, figures)
     points = profile.sample(parts)
     done("figures")
@@ -213,10 +215,10 @@ def _refuse_no_mesh(design, figures):
     """One line for a design whose teeth do not mesh."""
     depth = figures["meshing_depth"]
     if depth <= 0:
-        raise DesignError("omega_star", f"the teeth do not mesh: meshing depth {depth * 1e3:.3f} um <= 0 "
-                          "(raise omega_star, or lower tip_clearance)")
+        raise Refusal("omega_star", f"the teeth do not mesh: meshing depth {depth * 1e3:.3f} um <= 0 "
+                      "(raise omega_star, or lower tip_clearance)", "no_mesh")
     for name, f in figures["flanks"].items():
         if not f["working_rays"]:
-            raise DesignError("omega_star", f"the teeth do not mesh: no contact on the {name} flank "
-                              "(the envelope never forms a working flank between the tip circle and the "
-                              "lifted root: change omega_star, the tooth or the clearances)")
+            raise Refusal("omega_star", f"the teeth do not mesh: no contact on the {name} flank "
+                          "(the envelope never forms a working flank between the tip circle and the "
+                          "lifted root: change omega_star, the tooth or the clearances)", "no_mesh")

@@ -1,23 +1,40 @@
-"""The omega* study: the same design at several radial deformation coefficients.
+"""Design studies: one design with one parameter varied (curves), or two (a map).
 
-Each row holds the comparison of the envelope-simulation literature with measured
-numbers where it has words: meshing depth, envelope-forming range and positions,
-tooth pairs in contact, clearances, minimum clearance and the largest meshing-out
-gap. ``verdict`` places each omega* against the recommended window
-0.8 <= omega* <= 1.2; a design the engine refuses (it does not mesh, or its curves
-cannot be vouched for) is a row with its reason and no figures.
+Any design key can be varied (``module``, ``omega_star``, ``neutral_offset``, ...)
+and any parameter of the tooth form as ``tooth.KEY`` (``tooth.r1``, ...). Varying
+``z_flex`` keeps Z_R - Z_F (so that every value is a valid gear). Each design is
+run through the whole engine and its verdict (:mod:`.verdict`); a design the engine
+refuses, or that is not allowed, is a row that fails with its reason and no figures.
+
+Rows hold the measured figures a designer compares (meshing depth, contact range of
+the weaker flank, positions forming the envelope, tooth pairs in contact,
+clearances, true minimum clearance, largest meshing-out gap) with the verdict and
+its findings. The designs are evaluated by a :class:`~.runner.Runner` (all cores by
+default, or a Dask cluster); the rows are identical whichever way they ran.
 """
+import math
 import warnings
 
-from .design import OMEGA_WINDOW, DesignWarning
-from .errors import DesignError
+import numpy as np
+
+from . import verdict as verdicts
+from .design import PARAMS, Design
+from .errors import DesignError, DesignWarning
 from .pipeline import run_design
+from .runner import Runner
+from .teeth import FORMS
 
 DEFAULT_OMEGAS = (0.8, 1.0, 1.2)
+#: every how many points the shapes (envelope, final profile) are kept in a row
+SHAPE_EVERY = 4
+#: figures are kept to this many significant digits and shapes to 1e-9 mm: the last
+#: bits of a float differ between processes (numpy's vector loops start where the
+#: memory alignment lets them), and rounding far below the engine's 1e-5 m accuracy
+#: makes a study identical wherever it ran
+DIGITS = 10
 
 COLUMNS = [
-    # key, header, unit, scale
-    ("omega_star", "omega*", "", 1.0),
+    # key, header, unit, scale (mm -> um)
     ("meshing_depth", "depth", "um", 1e3),
     ("contact_width_deg", "range", "deg", 1.0),
     ("contact_positions", "curves", "", 1.0),
@@ -27,69 +44,206 @@ COLUMNS = [
     ("min_clearance", "c_min", "um", 1e3),
     ("max_meshing_out_gap", "gap_out", "um", 1e3),
 ]
+#: the figures a map can show, with their titles
+MAP_FIGURES = ("teeth_in_contact", "meshing_depth", "min_clearance", "max_meshing_out_gap")
 
 
-def verdict(omega):
-    lo, hi = OMEGA_WINDOW
-    if omega < lo:
-        return "below window: interference risk"
-    if omega > hi:
-        return "above window: jumping risk"
-    return "inside window"
+def keys(design):
+    """Every key a study can vary for this design (its tooth form's keys included)."""
+    out = [p.key for p in PARAMS if p.choices is None]
+    return out + ["tooth." + p.key for p in FORMS[design.tooth["form"]].PARAMS]
 
 
-def row(result):
+def _spec(design, key):
+    if key.startswith("tooth."):
+        specs = {p.key: p for p in FORMS[design.tooth["form"]].PARAMS}
+        spec = specs.get(key[6:])
+    else:
+        spec = {p.key: p for p in PARAMS}.get(key)
+    if spec is None or spec.choices is not None:
+        raise DesignError("param", f"{key!r} cannot be varied for a {design.tooth['form']} tooth: one of "
+                          + ", ".join(keys(design)))
+    return spec
+
+
+def check_values(design, key, values):
+    """The values of ``key`` as numbers of its kind (ints rounded, repeats dropped);
+    DesignError names the key when one is not a number."""
+    spec = _spec(design, key)
+    out = []
+    for v in values:
+        try:
+            x = float(v)
+        except (TypeError, ValueError):
+            raise DesignError(key, f"{v!r} is not a number") from None
+        if not math.isfinite(x):
+            raise DesignError(key, f"{v!r} is not a finite number")
+        x = int(round(x)) if spec.kind is int else x
+        if x not in out:
+            out.append(x)
+    if not out:
+        raise DesignError(key, "no values to study")
+    return out
+
+
+def span(start, stop, count):
+    """``count`` evenly spaced values from start to stop (a range option)."""
+    if not isinstance(count, int) or count < 1:
+        raise DesignError("range", f"{count!r} values: allowed an integer >= 1")
+    return np.linspace(float(start), float(stop), count).tolist()
+
+
+def vary(data, key, value):
+    """The design dict ``data`` with ``key`` set to ``value`` (not yet validated)."""
+    data = dict(data, tooth=dict(data["tooth"]))
+    if key.startswith("tooth."):
+        data["tooth"][key[6:]] = value
+    elif key == "z_flex":
+        data["z_circular"] = data["z_circular"] - data["z_flex"] + value
+        data["z_flex"] = value
+    else:
+        data[key] = value
+    return data
+
+
+def figures_row(result):
+    """The study's figures of an accepted result (mm, deg)."""
     f = result.figures
-    right = f["flanks"]["right"]
-    return {
-        "omega_star": result.design.omega_star,
-        "meshing_depth": f["meshing_depth"],
-        "contact_width_deg": right["contact_width_deg"],
-        "contact_positions": right["contact_positions"],
-        "teeth_in_contact": right["teeth_in_contact"],
-        "root_clearance_major": f["root_clearance_major"],
-        "tip_clearance_minor": f["tip_clearance_minor"],
-        "min_clearance": f["min_clearance"],
-        "max_meshing_out_gap": f["max_meshing_out_gap"],
-        "verdict": verdict(result.design.omega_star),
-    }
+    positions = min(fl["contact_positions"] for fl in f["flanks"].values())
+    row = {key: _round(f[key]) for key, *_ in COLUMNS if key != "contact_positions"}
+    return {**row, "contact_positions": positions}
 
 
-def refused_row(omega, error):
-    return {"omega_star": omega, **{key: None for key, *_ in COLUMNS[1:]}, "verdict": f"refused: {error}"}
+def _round(x):
+    return float(f"{x:.{DIGITS}g}")
 
 
-def sweep(design, omegas=DEFAULT_OMEGAS, progress=None):
-    """Run ``design`` at each omega*; returns (results, rows). A refused design gives
-    None in results and a row with its reason."""
-    results, rows = [], []
-    for i, omega in enumerate(omegas):
+def evaluate(task):
+    """Run one design of a study (a module-level function: workers pickle it).
+
+    task = (design dict, thresholds dict, keep shapes); returns the row: "figures"
+    (or None), "verdict" (good / warnings / fails), "findings" (dicts), "summary",
+    and with shapes the envelope and final profile (every SHAPE_EVERY-th point, mm).
+    """
+    data, limits, shapes = task
+    try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DesignWarning)  # the verdict says it
-            variant = design.replace(omega_star=omega)
-        try:
-            res = run_design(variant)
-            results.append(res)
-            rows.append(row(res))
-        except DesignError as exc:
-            results.append(None)
-            rows.append(refused_row(omega, exc))
-        if progress:
-            progress((i + 1) / len(omegas), f"omega* = {omega:g}")
-    return results, rows
+            design = Design.from_dict(data)
+            result = run_design(design)
+    except DesignError as exc:
+        v = verdicts.refused(exc)
+        return {"figures": None, **_verdict(v), "reason": str(exc)}
+    figures = {k: (_round(v) if isinstance(v, float) else v) for k, v in result.figures.items()}
+    v = verdicts.assess(design, figures, limits)
+    row = {"figures": figures_row(result), **_verdict(v), "reason": None}
+    if shapes:
+        row["envelope"] = np.round(result.envelope_points()[::SHAPE_EVERY], 9).tolist()
+        row["profile"] = np.round(result.profile[::SHAPE_EVERY], 9).tolist()
+        row["r_g"] = design.r_g
+    return row
 
 
-def table(rows):
-    """The comparison as fixed-width text (one line per omega*)."""
-    heads = [f"{h}[{u}]" if u else h for _, h, u, _ in COLUMNS] + ["verdict"]
-    lines = ["  ".join(f"{h:>12}" for h in heads[:-1]) + "  verdict"]
-    for r in rows:
-        cells = []
-        for key, _, _, scale in COLUMNS:
+def _verdict(v):
+    return {"verdict": v.overall, "findings": verdicts.as_dict(v)["findings"], "summary": verdicts.summary(v)}
+
+
+class Study:
+    """A finished study: ``param`` (and ``param2``) with their values and one row per
+    design (for a map: ``values2`` outer, ``values`` inner, row i = (i % n1, i // n1))."""
+
+    def __init__(self, base, param, values, rows, param2=None, values2=None, limits=None):
+        self.base, self.param, self.values, self.rows = base, param, list(values), rows
+        self.limits = verdicts.thresholds(limits)
+        self.param2, self.values2 = param2, (list(values2) if values2 is not None else None)
+
+    @property
+    def is_map(self):
+        return self.param2 is not None
+
+    def grid(self, key):
+        """(n2, n1) array of a figure over a map (NaN where refused)."""
+        vals = [r["figures"][key] if r["figures"] else np.nan for r in self.rows]
+        return np.array(vals, dtype=float).reshape(len(self.values2), len(self.values))
+
+    def verdict_grid(self):
+        """(n2, n1) array: 0 good, 1 warnings, 2 fails."""
+        code = {verdicts.GOOD: 0, verdicts.WARNINGS: 1, verdicts.FAILS: 2}
+        return np.array([code[r["verdict"]] for r in self.rows]).reshape(len(self.values2), len(self.values))
+
+    def table_rows(self):
+        """Flat rows for CSV/JSON and the text table: the varied values, the figures,
+        the verdict, its findings' text and the refusal reason."""
+        out = []
+        for i, r in enumerate(self.rows):
+            row = {self.param: self.values[i % len(self.values)]}
+            if self.is_map:
+                row[self.param2] = self.values2[i // len(self.values)]
+            f = r["figures"] or {}
+            row.update({key: f.get(key) for key, *_ in COLUMNS})
+            row["verdict"] = r["verdict"]
+            row["findings"] = "; ".join(x["text"] for x in r["findings"])
+            out.append(row)
+        return out
+
+    def to_json(self):
+        return {"base": self.base, "param": self.param, "values": self.values, "param2": self.param2,
+                "values2": self.values2, "columns": [c[0] for c in COLUMNS],
+                "thresholds": self.limits,
+                "rows": [{k: v for k, v in r.items() if k not in ("envelope", "profile")} for r in self.rows]}
+
+
+def run(design, param, values, param2=None, values2=None, limits=None, runner=None, progress=None,
+        cancel=None, shapes=True):
+    """Run a study of ``design`` (a :class:`Design`): returns a :class:`Study`.
+
+    ``runner`` (a :class:`Runner`, default: a pool over all cores) evaluates the
+    designs; progress(done, total) and cancel() as for :meth:`Runner.map`.
+    """
+    limits = verdicts.thresholds(limits)
+    values = check_values(design, param, values)
+    if param2 is not None:
+        if param2 == param:
+            raise DesignError("param2", f"{param2!r} is already the first parameter")
+        values2 = check_values(design, param2, values2 or [])
+    base = design.to_dict()
+    tasks = []
+    for v2 in (values2 if param2 is not None else [None]):
+        for v in values:
+            data = vary(base, param, v)
+            if param2 is not None:
+                data = vary(data, param2, v2)
+            tasks.append((data, limits, shapes and param2 is None))
+    own = runner is None
+    runner = runner or Runner()
+    try:
+        rows = runner.map(evaluate, tasks, progress, cancel)
+    finally:
+        if own:
+            runner.close()
+    return Study(base, param, values, rows, param2, values2, limits)
+
+
+def sweep(design, omegas=DEFAULT_OMEGAS, progress=None, runner=None):
+    """The omega* study (one parameter: omega_star)."""
+    return run(design, "omega_star", omegas, runner=runner or Runner(workers=1), progress=progress)
+
+
+def table(study):
+    """The study as fixed-width text (one line per design)."""
+    params = [study.param] + ([study.param2] if study.is_map else [])
+    heads = params + [f"{h}[{u}]" if u else h for _, h, u, _ in COLUMNS]
+    width = [max(12, len(h)) for h in heads]
+    lines = ["  ".join(f"{h:>{w}}" for h, w in zip(heads, width)) + "  verdict"]
+    for r in study.table_rows():
+        cells = [f"{r[p]:>{w}.6g}" for p, w in zip(params, width)]
+        for (key, _, _, scale), w in zip(COLUMNS, width[len(params):]):
             if r[key] is None:
-                cells.append(f"{'-':>12}")
-                continue
-            v = r[key] * scale
-            cells.append(f"{int(v):12d}" if key == "contact_positions" else f"{v:12.3f}")
-        lines.append("  ".join(cells) + "  " + r["verdict"])
+                cells.append(f"{'-':>{w}}")
+            elif key == "contact_positions":
+                cells.append(f"{int(r[key]):{w}d}")
+            else:
+                cells.append(f"{r[key] * scale:{w}.3f}")
+        lines.append("  ".join(cells) + "  " + (r["verdict"] if not r["findings"] else
+                                                f"{r['verdict']}: {r['findings']}"))
     return "\n".join(lines)

@@ -29,7 +29,7 @@ from collections import namedtuple
 import numpy as np
 
 from .envelope import polar_hits
-from .errors import DesignError
+from .errors import Refusal
 
 ToothSpace = namedtuple(
     "ToothSpace",
@@ -95,9 +95,9 @@ def _crossing(theta, r, level, i, step):
         j += step
     k = j + step
     if not 0 <= k < len(r):
-        raise DesignError("tip_clearance", "the tooth space never drops to the tip circle inside one pitch: "
-                          "the flexspline tooth is too wide for this circular-spline pitch (try a smaller "
-                          "omega_star, or a thinner tooth)")
+        raise Refusal("tip_clearance", "the tooth space never drops to the tip circle inside one pitch: "
+                      "the flexspline tooth is too wide for this circular-spline pitch (try a smaller "
+                      "omega_star, or a thinner tooth)", "interference")
     w = (r[j] - level) / (r[j] - r[k])
     return j, theta[j] + w * (theta[k] - theta[j])
 
@@ -212,8 +212,8 @@ def tooth_space(design, boundary, outline, wg, band=0.0):
     r_target = lift(dilated, max(r_top, tip_major + design.backlash + band), clearance)
     r_root = r_target[i_centre]
     if r_root <= r_tip:
-        raise DesignError("tip_clearance", f"the tooth space is {(r_tip - r_root) * 1e3:.3f} um shallower than "
-                          "the tip circle: the teeth do not mesh (raise omega_star, or lower tip_clearance)")
+        raise Refusal("tip_clearance", f"the tooth space is {(r_tip - r_root) * 1e3:.3f} um shallower than "
+                      "the tip circle: the teeth do not mesh (raise omega_star, or lower tip_clearance)", "no_mesh")
     def on_target(q):
         """A corner point lies on the target at every ray (the fit sees every other)."""
         th, r = np.arctan2(q[0], q[1]), np.hypot(q[0], q[1])

@@ -1,0 +1,275 @@
+"""The tooth optimiser: the design that best meets a goal under constraints.
+
+Variables: any subset of the study keys (:func:`.study.keys`): the tooth form's
+parameters (``tooth.r1``, ...), ``omega_star``, ``neutral_offset``, ... each within
+bounds (default :func:`default_bounds`). Goals (one figure of :mod:`.figures`):
+
+- ``pairs``: most tooth pairs in contact (the weaker flank's, both waves);
+- ``range``: widest contact range (deg of wave-generator angle);
+- ``depth``: deepest mesh (meshing depth, mm);
+- ``gap``: smallest largest meshing-out gap (mm).
+
+Constraints (a design that breaks one is never preferred to one that keeps all):
+true minimum clearance >= ``min_clearance`` mm (default: the design's backlash),
+tip clearance at the minor axis >= ``tip_clearance`` m (default: the verdict's
+``tip_clearance_min``), meshing depth >= ``depth`` m (default: the verdict's
+``depth_min`` h, h the tooth height). Designs the engine refuses are worst.
+
+Method: scipy's differential evolution (fixed seed, deferred updating so that the
+result does not depend on how many processes evaluate a generation; the starting
+design is a member of the first population), then a bounded Nelder-Mead polish of
+the best. The objective is
+
+    J = -goal (or +gap) for a feasible design,
+    J = PENALTY (1 + sum of the constraint violations in m) otherwise,
+    J = 2 PENALTY for a refused design.
+
+Every generation is evaluated by a :class:`~.runner.Runner` (all cores, or Dask).
+"""
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import study
+from . import verdict as verdicts
+from .errors import DesignError
+from .runner import Cancelled, Runner
+
+GOALS = {
+    # name: (figure, sign (+1 maximise), unit, words)
+    "pairs": ("teeth_in_contact", 1.0, "pairs", "most tooth pairs in contact"),
+    "range": ("contact_width_deg", 1.0, "deg", "widest contact range"),
+    "depth": ("meshing_depth", 1.0, "mm", "deepest mesh"),
+    "gap": ("max_meshing_out_gap", -1.0, "mm", "smallest meshing-out gap"),
+}
+PENALTY = 1e6
+#: differential-evolution defaults: population = POPSIZE x variables, generations
+POPSIZE = 10
+MAXITER = 20
+SEED = 1
+#: the polish's evaluations per variable
+POLISH_PER_VARIABLE = 15
+#: the candidates table holds this many best distinct designs
+CANDIDATES = 10
+
+
+def default_bounds(design, key):
+    """Bounds of a variable: omega* over the recommended window, the neutral offset
+    from 0 to 3 m (and below r_F / 2), a tooth parameter v within
+    v -+ max(|v| / 2, 0.25) in its own units, all inside the parameter's range."""
+    from .design import OMEGA_WINDOW
+
+    spec = study._spec(design, key)
+    if key == "omega_star":
+        return OMEGA_WINDOW
+    if key == "neutral_offset":
+        return 0.0, min(3.0 * design.module, 0.49 * design.r_f)
+    value = design.tooth[key[6:]] if key.startswith("tooth.") else getattr(design, key)
+    half = max(abs(value) / 2, 0.25)
+    lo, hi = value - half, value + half
+    if spec.low is not None:
+        lo = max(lo, spec.low + (1e-9 if spec.low_open else 0.0))
+    if spec.high is not None:
+        hi = min(hi, spec.high)
+    return float(lo), float(hi)
+
+
+@dataclass
+class Problem:
+    """What to optimise: the base design, variables with bounds, goal, constraints."""
+    design: object
+    variables: list                      # [(key, lo, hi)]
+    goal: str = "pairs"
+    min_clearance: float = None          # mm
+    tip_clearance: float = None          # multiples of m
+    depth: float = None                  # multiples of m
+    limits: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.goal not in GOALS:
+            raise DesignError("goal", f"{self.goal!r}: one of " + ", ".join(GOALS))
+        if not self.variables:
+            raise DesignError("variables", "choose at least one variable: " + ", ".join(study.keys(self.design)))
+        seen, out = set(), []
+        for item in self.variables:
+            key, lo, hi = item if len(item) == 3 else (item[0], None, None)
+            spec = study._spec(self.design, key)
+            if key in seen:
+                raise DesignError("variables", f"{key} is given twice")
+            seen.add(key)
+            if lo is None or hi is None:
+                dlo, dhi = default_bounds(self.design, key)
+                lo, hi = dlo if lo is None else lo, dhi if hi is None else hi
+            lo, hi = float(lo), float(hi)
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                raise DesignError(key, f"bounds {lo:g}..{hi:g}: the lower bound must be below the upper")
+            for v in (lo, hi):
+                if spec.kind is int:
+                    raise DesignError(key, "integer parameters cannot be optimised (study them with sweep)")
+                spec.check(v)  # inside the parameter's own range
+            out.append((key, lo, hi))
+        self.variables = out
+        self.limits = verdicts.thresholds(self.limits)
+        if self.min_clearance is None:
+            self.min_clearance = self.design.backlash + self.limits["min_clearance"] * self.design.module
+        if self.tip_clearance is None:
+            self.tip_clearance = self.limits["tip_clearance_min"]
+
+    @property
+    def keys(self):
+        return [v[0] for v in self.variables]
+
+    @property
+    def bounds(self):
+        return [(v[1], v[2]) for v in self.variables]
+
+    def start(self):
+        """The base design's values, clipped into the bounds."""
+        d = self.design
+        vals = [d.tooth[k[6:]] if k.startswith("tooth.") else getattr(d, k) for k in self.keys]
+        return np.clip(vals, [b[0] for b in self.bounds], [b[1] for b in self.bounds])
+
+    def design_dict(self, x):
+        data = self.design.to_dict()
+        for key, value in zip(self.keys, x):
+            data = study.vary(data, key, float(value))
+        return data
+
+    def violations(self, row):
+        """Constraint violations of an accepted row, in multiples of m (0: kept)."""
+        f, m = row["figures"], self.design.module
+        depth = self.depth * m if self.depth is not None else None
+        out = {"min_clearance": max(self.min_clearance - f["min_clearance"], 0.0) / m,
+               "tip_clearance": max(self.tip_clearance * m - f["tip_clearance_minor"], 0.0) / m}
+        if depth is not None:
+            out["depth"] = max(depth - f["meshing_depth"], 0.0) / m
+        else:  # the verdict's jumping threshold: depth_min h (h = tooth height, from the finding)
+            short = [x for x in row["findings"] if x["figure"] == "meshing_depth"]
+            out["depth"] = max((x["threshold"] - x["value"]) * 1e-3 / m for x in short) if short else 0.0
+        return out
+
+    def objective(self, row):
+        if row["figures"] is None:
+            return 2 * PENALTY
+        excess = sum(self.violations(row).values())
+        if excess > 0:
+            return PENALTY * (1 + excess)
+        figure, sign, *_ = GOALS[self.goal]
+        return -sign * row["figures"][figure]
+
+
+@dataclass
+class Optimum:
+    problem: Problem
+    best: dict             # design dict, ready for envelope / build
+    best_row: dict         # its study row (figures, verdict, findings)
+    start_row: dict        # the base design's row
+    candidates: list       # [(x, objective, row)], best first, distinct
+    history: list          # per generation: (evaluations, best objective, best goal value or None)
+    evaluations: int
+    seconds: float
+    status: str            # converged / generations done / cancelled
+
+    def goal_value(self, row):
+        figure = GOALS[self.problem.goal][0]
+        return row["figures"][figure] if row["figures"] else None
+
+
+def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, maxiter=MAXITER, seed=SEED,
+             polish=True):
+    """Optimise ``problem`` (a :class:`Problem`); returns an :class:`Optimum`.
+
+    progress(fraction, message) after every batch, the message with the time left;
+    cancel() returning True stops at the next batch and returns the best so far.
+    """
+    from scipy.optimize import differential_evolution, minimize
+
+    n = len(problem.variables)
+    total = popsize * n * (maxiter + 1) + (POLISH_PER_VARIABLE * n if polish else 0)
+    seen = {}  # x tuple -> (objective, row)
+    history = []
+    clock = time.perf_counter()
+    state = {"evals": 0, "stopped": None}
+    own = runner is None
+    runner = runner or Runner()
+
+    def evaluate(xs):
+        xs = [tuple(float(v) for v in x) for x in xs]
+        todo = [x for x in dict.fromkeys(xs) if x not in seen]
+        tasks = [(problem.design_dict(x), problem.limits, False) for x in todo]
+
+        def step(done, count):
+            if progress:
+                k = state["evals"] + done
+                elapsed = time.perf_counter() - clock
+                left = elapsed / max(k, 1) * max(total - k, 0)
+                progress(min(k / total, 1.0), f"{k} designs evaluated, about {left:.0f} s left")
+
+        rows = runner.map(study.evaluate, tasks, step, cancel)
+        for x, row in zip(todo, rows):
+            seen[x] = (problem.objective(row), row)
+        state["evals"] += len(todo)
+        return [seen[x][0] for x in xs]
+
+    def generation(xk, convergence=None):
+        best = min(seen.values(), key=lambda v: v[0])
+        history.append((state["evals"], best[0], _goal(problem, best[1])))
+        if cancel and cancel():
+            state["stopped"] = "cancelled"
+            return True
+        return False
+
+    x0 = problem.start()
+    try:
+        try:
+            res = differential_evolution(
+                lambda x: evaluate([x])[0], problem.bounds, seed=seed, popsize=popsize, maxiter=maxiter,
+                updating="deferred", workers=lambda f, xs: evaluate(list(xs)), polish=False, x0=x0,
+                init="latinhypercube", tol=0.0, atol=0.0, callback=generation)
+            status = state["stopped"] or ("converged" if res.success and res.nit < maxiter else
+                                          f"{res.nit} generations done")
+            best_x = tuple(float(v) for v in res.x)
+        except Cancelled:
+            status, best_x = "cancelled", None
+        if polish and status != "cancelled" and seen[best_x][0] < PENALTY:
+            try:
+                minimize(lambda x: evaluate([np.clip(x, *np.array(problem.bounds).T)])[0], np.array(best_x),
+                         method="Nelder-Mead", bounds=problem.bounds,
+                         options={"maxfev": POLISH_PER_VARIABLE * n, "xatol": 1e-4, "fatol": 1e-4,
+                                  "initial_simplex": _simplex(best_x, problem.bounds)})
+                generation(None)
+            except Cancelled:
+                status = "cancelled"
+        start_row = study.evaluate((problem.design_dict(x0), problem.limits, False))
+    finally:
+        if own:
+            runner.close()
+    ranked = sorted(seen.items(), key=lambda kv: (kv[1][0], kv[0]))
+    best_x, (best_j, best_row) = ranked[0]
+    candidates = [(x, j, row) for x, (j, row) in ranked[:CANDIDATES]]
+    return Optimum(problem, problem.design_dict(best_x), best_row, start_row, candidates, history,
+                   state["evals"], time.perf_counter() - clock, status)
+
+
+def _goal(problem, row):
+    return row["figures"][GOALS[problem.goal][0]] if row["figures"] else None
+
+
+def _simplex(x, bounds):
+    """A starting simplex of 5 % of each bound's width about x."""
+    x = np.asarray(x, dtype=float)
+    lo, hi = np.array(bounds).T
+    pts = [x]
+    for i in range(len(x)):
+        p = x.copy()
+        step = 0.05 * (hi[i] - lo[i])
+        p[i] = p[i] + step if p[i] + step <= hi[i] else p[i] - step
+        pts.append(p)
+    return np.array(pts)
+
+
+def feasible(optimum):
+    """True when the best design keeps every constraint (and the engine accepted it)."""
+    return optimum.candidates[0][1] < PENALTY

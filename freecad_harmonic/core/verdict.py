@@ -1,0 +1,129 @@
+"""The verdict of a design: findings from measured figures, each held to a stated
+threshold, and an overall good / warnings / fails.
+
+Every finding names the figure (:mod:`.figures`), its value, the threshold and the
+rule. The figures come from the check of the final curves (:mod:`.verify`), never
+from the samples that built them.
+
+Findings (h = flexspline tooth height, m = module, Z_F = flexspline teeth):
+
+- ``interference`` (fails): the true minimum clearance between the final curves and
+  the flexspline tooth at any wave-generator angle is below ``min_clearance`` (0 m:
+  any penetration); a refusal of kind ``interference`` (the check found the tooth
+  inside the curves, or the tooth is too wide for the pitch).
+- ``no_mesh`` (fails): meshing depth <= 0 or a flank without contact (the engine
+  refuses those designs; the refusal is the finding).
+- ``unverified`` (fails): the engine could not vouch for the curves (they leave their
+  band); ``invalid`` (fails): the design itself is not allowed (a study value out of
+  range, a tooth form that cannot be built).
+- ``jumping_risk`` (warning): meshing depth below ``depth_min`` h (0.5 h), or the
+  largest meshing-out gap above ``gap_max`` h (0.1 h). Under load the flexspline
+  tooth climbs the circular-spline flank (ratcheting) more easily the shallower the
+  engagement at the major axis and the looser the tooth before it disengages.
+- ``tip_interference_risk`` (warning): tip clearance at the minor axis below
+  ``tip_clearance_min`` m (0.1 m): the circular-spline tips pass the flexspline tips
+  there with less room than manufacturing error and the wave generator's bearing
+  play take.
+- ``small_contact_zone`` (warning): tooth pairs in contact (the weaker flank's, both
+  waves) below ``contact_share_min`` Z_F (0.1 Z_F). Strain wave gears are sold on a
+  large share of their teeth in mesh (manufacturers quote up to about 30 %); below a
+  tenth the load is carried by few teeth.
+
+The default thresholds are this project's engineering choices, stated here and in
+the README with their reasons, not values from a standard; every one can be changed
+(``thresholds`` in the design JSON, ``--threshold KEY=VALUE``).
+"""
+from collections import namedtuple
+
+from .errors import DesignError, Refusal
+from .params import Param, check_all
+
+THRESHOLDS = [
+    Param("min_clearance", 0.0, "m", "interference when the true minimum clearance is below this", low=-0.01,
+          high=1.0),
+    Param("depth_min", 0.5, "h", "jumping risk when the meshing depth is below this", low=0.0, high=2.0),
+    Param("gap_max", 0.1, "h", "jumping risk when the largest meshing-out gap is above this", low=0.0, high=2.0),
+    Param("tip_clearance_min", 0.1, "m", "tip-interference risk when the tip clearance at the minor axis is "
+          "below this", low=0.0, high=2.0),
+    Param("contact_share_min", 0.1, "Z_F", "small contact zone when fewer tooth pairs than this share of Z_F are "
+          "in contact", low=0.0, high=1.0),
+]
+
+#: overall verdicts, best first
+GOOD, WARNINGS, FAILS = "good", "warnings", "fails"
+
+Finding = namedtuple("Finding", "name severity figure value threshold unit rule text")
+"""One finding: ``name`` (interference, no_mesh, ...), ``severity`` ("fail" or
+"warning"), the ``figure`` it was measured on, its ``value`` and ``threshold`` in
+``unit``, the ``rule`` that fired (``value < threshold``) and one line of text."""
+
+Verdict = namedtuple("Verdict", "overall findings")
+
+
+def thresholds(values=None):
+    """The thresholds dict (defaults filled in); DesignError("thresholds.KEY") names a bad one."""
+    if values is None:
+        values = {}
+    if not isinstance(values, dict):
+        raise DesignError("thresholds", "must be an object like {\"depth_min\": 0.5}")
+    return check_all(THRESHOLDS, values, "thresholds.")
+
+
+def assess(design, figures, limits=None):
+    """The verdict of an accepted design from its figures (mm) and the thresholds."""
+    t = thresholds(limits)
+    m, h, z = design.module, figures["flexspline_tooth_height"], design.z_flex
+    out = []
+
+    def below(name, severity, figure, value, limit, unit, scale, what):
+        if value < limit:
+            out.append(Finding(name, severity, figure, value / scale, limit / scale, unit, "value < threshold",
+                               f"{what}: {figure} {value / scale:.4g} {unit} < {limit / scale:.4g} {unit}"))
+
+    def above(name, severity, figure, value, limit, unit, scale, what):
+        if value > limit:
+            out.append(Finding(name, severity, figure, value / scale, limit / scale, unit, "value > threshold",
+                               f"{what}: {figure} {value / scale:.4g} {unit} > {limit / scale:.4g} {unit}"))
+
+    below("interference", "fail", "min_clearance", figures["min_clearance"], t["min_clearance"] * m, "um", 1e-3,
+          "interference")
+    below("jumping_risk", "warning", "meshing_depth", figures["meshing_depth"], t["depth_min"] * h, "um", 1e-3,
+          f"jumping risk (meshing depth below {t['depth_min']:g} h, h = {h * 1e3:.4g} um)")
+    above("jumping_risk", "warning", "max_meshing_out_gap", figures["max_meshing_out_gap"], t["gap_max"] * h,
+          "um", 1e-3, f"jumping risk (meshing-out gap above {t['gap_max']:g} h, h = {h * 1e3:.4g} um)")
+    below("tip_interference_risk", "warning", "tip_clearance_minor", figures["tip_clearance_minor"],
+          t["tip_clearance_min"] * m, "um", 1e-3, f"tip-interference risk at the minor axis "
+          f"(below {t['tip_clearance_min']:g} m)")
+    below("small_contact_zone", "warning", "teeth_in_contact", figures["teeth_in_contact"],
+          t["contact_share_min"] * z, "pairs", 1.0, f"small contact zone (fewer than {t['contact_share_min']:g} Z_F "
+          "tooth pairs)")
+    return Verdict(overall(out), out)
+
+
+def refused(error):
+    """The verdict of a design the engine refused (or that is not allowed): fails,
+    with one finding from the refusal."""
+    name = error.finding if isinstance(error, Refusal) else "invalid"
+    text = {"no_mesh": "no mesh", "interference": "interference", "unverified": "not vouched for",
+            "invalid": "invalid design"}[name]
+    return Verdict(FAILS, [Finding(name, "fail", error.parameter, None, None, "", "refused",
+                                   f"{text}: {error}")])
+
+
+def overall(findings):
+    if any(f.severity == "fail" for f in findings):
+        return FAILS
+    return WARNINGS if findings else GOOD
+
+
+def as_dict(verdict):
+    """JSON form: {"overall": ..., "findings": [{name, severity, figure, value, ...}]}."""
+    return {"overall": verdict.overall, "findings": [f._asdict() for f in verdict.findings]}
+
+
+def summary(verdict):
+    """One line: the overall verdict and the findings' names."""
+    if not verdict.findings:
+        return GOOD
+    names = ", ".join(dict.fromkeys(f.name.replace("_", " ") for f in verdict.findings))
+    return f"{verdict.overall}: {names}"
