@@ -1,4 +1,4 @@
-"""Command line: ``/usr/bin/python3 -m freecad_harmonic {envelope,sweep,build} ...``.
+"""Command line: ``/usr/bin/python3 -m freecad_harmonic {envelope,sweep,optimize,build} ...``.
 
 Bad input exits with status 2 and one line on stderr, never a traceback.
 """
@@ -12,6 +12,7 @@ from .core.design import PARAMS, Design, DesignWarning, read_config
 from .core.errors import DesignError
 from .core.study import DEFAULT_OMEGAS
 from .core.teeth import FORMS
+from .core.verdict import THRESHOLDS
 from .painters import Painters
 
 DEFAULT_OUT = "out"
@@ -41,7 +42,66 @@ def _add_design_options(parser):
     parser.add_argument("--tooth", action="append", default=[], metavar="KEY=VALUE",
                         help="a parameter of the tooth form (repeatable); see the list below")
     parser.add_argument("--tooth-points", metavar="FILE", help="custom tooth outline (.json or .csv)")
+    parser.add_argument("--threshold", action="append", default=[], metavar="KEY=VALUE",
+                        help="a verdict threshold (repeatable): " + ", ".join(
+                            f"{t.key} [{t.unit}] (default {t.default:g})" for t in THRESHOLDS))
     parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default ./{DEFAULT_OUT})")
+
+
+def _add_runner_options(parser):
+    parser.add_argument("--workers", type=int, metavar="N", help="processes evaluating designs (default: all cores)")
+    parser.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask cluster instead "
+                        "(e.g. tcp://host:8786); the package is sent to workers that lack it")
+
+
+def _runner(args):
+    from .core.runner import Runner
+
+    return Runner(workers=args.workers, scheduler=args.scheduler)
+
+
+def _key_values(items, option):
+    """KEY=VALUE items as a dict of numbers."""
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise DesignError(option, f"takes KEY=VALUE, got {item!r}")
+        try:
+            out[key] = float(value)
+        except ValueError:
+            raise DesignError(f"{option} {key}", f"{value!r} is not a number") from None
+    return out
+
+
+def limits_from_args(args, data):
+    """The verdict thresholds: ``thresholds`` of the design file, then --threshold."""
+    from .core.verdict import thresholds
+
+    limits = data.pop("thresholds", {})
+    if not isinstance(limits, dict):
+        raise DesignError("thresholds", "must be an object like {\"depth_min\": 0.5}")
+    return thresholds({**limits, **_key_values(args.threshold, "threshold")})
+
+
+class _Progress:
+    """Progress on stderr when it is a terminal (one line, rewritten)."""
+
+    def __init__(self):
+        self.live = sys.stderr.isatty()
+
+    def __call__(self, done, total=None):
+        if self.live:
+            text = f"{done}/{total} designs" if total is not None else str(total)
+            print(f"\r{text}   ", end="", file=sys.stderr, flush=True)
+
+    def message(self, fraction, text):
+        if self.live:
+            print(f"\r{fraction:4.0%} {text}   ", end="", file=sys.stderr, flush=True)
+
+    def end(self):
+        if self.live:
+            print("\r" + " " * 60 + "\r", end="", file=sys.stderr, flush=True)
 
 
 def design_from_args(args, extra_keys=()):
@@ -86,6 +146,7 @@ def cmd_envelope(args):
     from .report import files, outputs
 
     data, _ = design_from_args(args)
+    limits = limits_from_args(args, data)
     design = Design.from_dict(data)
     staging = outputs.Staging(args.out)  # the folder is checked before computing
     painter = Painters(1)  # imports matplotlib while the engine runs, then draws both figures
@@ -93,7 +154,7 @@ def cmd_envelope(args):
         result = run_design(design)
         with staging as tmp:
             painter.send([("envelope_figures", result, tmp)])
-            paths = files.write_envelope_outputs(result, tmp)
+            paths = files.write_envelope_outputs(result, tmp, limits)
             painter.wait()
     finally:
         painter.cancel()
@@ -102,30 +163,134 @@ def cmd_envelope(args):
     print(f"design: {design.tooth['form']} tooth, m = {design.module:g} mm, Z_F = {design.z_flex}, "
           f"Z_R = {design.z_circular}, omega* = {design.omega_star:g}, {design.wave_generator} wave generator")
     print(f"meshing depth {f['meshing_depth'] * 1e3:.1f} um; contact phi {right['contact_range_deg'][0]:.2f}.."
-          f"{right['contact_range_deg'][1]:.2f} deg ({right['teeth_in_contact']:.2f} tooth pairs per flank)")
+          f"{right['contact_range_deg'][1]:.2f} deg, in contact over {f['contact_width_deg']:.2f} deg "
+          f"({f['teeth_in_contact']:.2f} tooth pairs, weaker flank)")
     print(f"checked: min clearance {f['min_clearance'] * 1e3:.3f} um at any wave-generator angle "
           f"(phi = {f['min_clearance_phi_deg']:.2f} deg); flank within {f['fit_max_deviation'] * 1e3:.3f} um "
           f"of its target (band +-{design.fit_tol / 2 * 1e3:.3g} um)")
+    verdict = result.verdict(limits)
+    print(f"verdict: {verdict.overall}" + ("" if verdict.findings else
+                                           " (no finding against the thresholds, see report.json)"))
+    for finding in verdict.findings:
+        print(f"  {finding.severity}: {finding.text}")
     print(f"engine time {result.timings['total'] * 1e3:.0f} ms; outputs in {staging.out}: "
           + ", ".join(sorted(os.path.basename(p) for p in paths.values())) + ", envelope.png, fit_deviation.png")
     return 0
 
 
+def _values(args, suffix):
+    values, span = getattr(args, "values" + suffix), getattr(args, "range" + suffix)
+    if values and span:
+        raise DesignError("values" + suffix, "give --values or --range, not both")
+    if span:
+        from .core.study import span as linspace
+
+        start, stop, count = span
+        if float(count) != int(float(count)):
+            raise DesignError("range" + suffix, f"{count!r} values: allowed an integer >= 1")
+        return linspace(start, stop, int(float(count)))
+    return values
+
+
 def cmd_sweep(args):
     from .core import study
-    from .report import files, outputs, plots
+    from .report import files, outputs, study_plots
 
     data, _ = design_from_args(args)
-    data.pop("omega_star", None)
+    limits = limits_from_args(args, data)
+    param, values = args.param, _values(args, "")
+    if args.omega:
+        if values or param not in (None, "omega_star"):
+            raise DesignError("omega", "--omega is --param omega_star --values ...: give one or the other")
+        param, values = "omega_star", args.omega
+    param = param or "omega_star"
+    values = values or list(DEFAULT_OMEGAS if param == "omega_star" else [])
+    if not values:
+        raise DesignError("values", f"give the values of {param} (--values V ... or --range START STOP N)")
+    if param == "omega_star":
+        data.pop("omega_star", None)
+    param2, values2 = args.param2, _values(args, "2")
+    if (param2 is None) != (not values2):
+        raise DesignError("param2", "a map needs --param2 KEY and its --values2 or --range2")
     design = Design.from_dict(data)
     staging = outputs.Staging(args.out)
-    results, rows = study.sweep(design, args.omega)
-    print(study.table(rows))
+    progress = _Progress()
+    with _runner(args) as runner:
+        result = study.run(design, param, values, param2, values2, limits, runner, progress)
+    progress.end()
+    print(study.table(result))
     with staging as tmp:
-        files.write_sweep_outputs(rows, tmp)
-        plots.omega_figure(results, rows, os.path.join(tmp, "omega_study.png"))
-    print(f"outputs in {staging.out}: sweep.csv, sweep.json, omega_study.png")
+        files.write_study_outputs(result, tmp)
+        study_plots.study_figure(result, os.path.join(tmp, "study.png"))
+    counts = {k: sum(r["verdict"] == k for r in result.rows) for k in ("good", "warnings", "fails")}
+    print(f"{len(result.rows)} designs on {runner.describe()}: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
+    print(f"outputs in {staging.out}: sweep.csv, sweep.json, study.png")
     return 0
+
+
+def _variables(args, design):
+    from .core import optimize
+
+    out = []
+    for item in args.var or optimize.default_variables(design):
+        key, sep, span = item.partition("=")
+        lo = hi = None
+        if sep:
+            a, colon, b = span.partition(":")
+            try:
+                lo, hi = float(a), float(b)
+            except ValueError:
+                raise DesignError(key, f"--var {item!r}: bounds are LOW:HIGH numbers, e.g. {key}=1.0:2.0") \
+                    from None
+            if not colon:
+                raise DesignError(key, f"--var {item!r}: bounds are LOW:HIGH")
+        out.append((key, lo, hi))
+    return out
+
+
+def cmd_optimize(args):
+    from .core import optimize, study
+    from .report import files, outputs, study_plots
+
+    data, _ = design_from_args(args)
+    limits = limits_from_args(args, data)
+    design = Design.from_dict(data)
+    problem = optimize.Problem(design, _variables(args, design), goal=args.goal, min_clearance=args.min_clearance,
+                               tip_clearance=args.min_tip_clearance, depth=args.min_depth, limits=limits)
+    for name, value, low in (("popsize", args.popsize, 4), ("generations", args.generations, 1)):
+        if value < low:
+            raise DesignError(name, f"{value}: allowed an integer >= {low}")
+    staging = outputs.Staging(args.out)
+    progress = _Progress()
+    with _runner(args) as runner:
+        best = optimize.optimize(problem, runner, progress.message, popsize=args.popsize,
+                                 maxiter=args.generations, seed=args.seed, polish=not args.no_polish)
+    progress.end()
+    # the best design once more, in this process, through the whole engine and its check
+    check = study.evaluate((best.best, limits, False))
+    goal = optimize.GOALS[args.goal]
+    print(f"optimised {', '.join(problem.keys)} for {goal[3]}: {best.evaluations} designs in "
+          f"{best.seconds:.1f} s on {runner.describe()} ({best.status})")
+    print(f"start: {_goal_text(best.start_row, goal)}; {best.start_row['summary']}")
+    print(f"best:  {_goal_text(check, goal)}; {check['summary']}")
+    for key, value in zip(problem.keys, best.candidates[0][0]):
+        print(f"  {key} = {value:.6g}")
+    if not optimize.feasible(best):
+        raise DesignError("optimize", "no design met the constraints: widen the bounds or relax the constraints "
+                          "(nothing was written)")
+    with staging as tmp:
+        files.write_optimize_outputs(best, tmp)
+        study_plots.convergence_figure(best, os.path.join(tmp, "convergence.png"))
+    print(f"outputs in {staging.out}: best_design.json (for envelope / build --config), candidates.csv, "
+          "optimize.json, convergence.png")
+    return 0
+
+
+def _goal_text(row, goal):
+    if row["figures"] is None:
+        return "refused"
+    value = row["figures"][goal[0]]
+    return f"{goal[0]} {value * 1e3:.4g} um" if goal[2] == "mm" else f"{goal[0]} {value:.4g} {goal[2]}"
 
 
 def cmd_build(args):
@@ -160,13 +325,46 @@ def parser():
                                      "DIR/report.json, DIR/envelope.png and DIR/fit_deviation.png.")
     _add_design_options(env)
     env.set_defaults(func=cmd_envelope)
-    sw = sub.add_parser("sweep", help="the omega* study", epilog=_forms_help(), formatter_class=fmt,
-                        description="Runs the design at each omega* and prints the comparison table; "
-                                    "writes DIR/sweep.csv, DIR/sweep.json and DIR/omega_study.png.")
+    sw = sub.add_parser("sweep", help="a study of any parameter, or a map of two", epilog=_forms_help(),
+                        formatter_class=fmt,
+                        description="Runs the design at each value of --param (and of --param2: a map), prints "
+                                    "the figures and verdict of every design; writes DIR/sweep.csv, "
+                                    "DIR/sweep.json and DIR/study.png. Keys: every design key "
+                                    "(omega_star, neutral_offset, module, ...) and tooth.KEY.")
     _add_design_options(sw)
-    sw.add_argument("--omega", type=float, nargs="+", default=list(DEFAULT_OMEGAS), metavar="W",
-                    help="omega* values (default " + " ".join(f"{w:g}" for w in DEFAULT_OMEGAS) + ")")
+    sw.add_argument("--param", metavar="KEY", help="the parameter to vary (default omega_star)")
+    sw.add_argument("--values", nargs="+", metavar="V", help="its values")
+    sw.add_argument("--range", nargs=3, type=float, metavar=("START", "STOP", "N"), help="N values from START to STOP")
+    sw.add_argument("--param2", metavar="KEY", help="a second parameter: a map")
+    sw.add_argument("--values2", nargs="+", metavar="V", help="its values")
+    sw.add_argument("--range2", nargs=3, type=float, metavar=("START", "STOP", "N"), help="N values")
+    sw.add_argument("--omega", type=float, nargs="+", metavar="W",
+                    help="omega* values (= --param omega_star --values ...; default "
+                         + " ".join(f"{w:g}" for w in DEFAULT_OMEGAS) + ")")
+    _add_runner_options(sw)
     sw.set_defaults(func=cmd_sweep)
+    opt = sub.add_parser("optimize", help="the tooth that best meets a goal under constraints", epilog=_forms_help(),
+                         formatter_class=fmt,
+                         description="Differential evolution (fixed seed) and a Nelder-Mead polish over the chosen "
+                                     "variables; writes DIR/best_design.json, DIR/candidates.csv, "
+                                     "DIR/optimize.json and DIR/convergence.png.")
+    _add_design_options(opt)
+    opt.add_argument("--var", action="append", metavar="KEY[=LOW:HIGH]",
+                     help="a variable (repeatable; default: the tooth form's shape parameters)")
+    opt.add_argument("--goal", default="pairs", choices=["pairs", "range", "depth", "gap"],
+                     help="most tooth pairs in contact, widest contact range, deepest mesh, smallest meshing-out gap")
+    opt.add_argument("--min-clearance", type=float, metavar="MM", help="true minimum clearance >= this (default: "
+                     "the backlash)")
+    opt.add_argument("--min-tip-clearance", type=float, metavar="M", help="tip clearance at the minor axis >= this "
+                     "many m (default: the threshold tip_clearance_min)")
+    opt.add_argument("--min-depth", type=float, metavar="M", help="meshing depth >= this many m (default: the "
+                     "threshold depth_min x tooth height)")
+    opt.add_argument("--popsize", type=int, default=10, metavar="K", help="population = K x variables (default 10)")
+    opt.add_argument("--generations", type=int, default=20, metavar="G", help="at most G generations (default 20)")
+    opt.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    opt.add_argument("--no-polish", action="store_true", help="skip the local polish")
+    _add_runner_options(opt)
+    opt.set_defaults(func=cmd_optimize)
     build = sub.add_parser("build", help="FreeCAD document and STEP/STL of the drive (needs FreeCAD)",
                            epilog=_forms_help(), formatter_class=fmt)
     _add_design_options(build)

@@ -246,6 +246,8 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
     finally:
         if own:
             runner.close()
+    if not seen:  # cancelled before one design was evaluated
+        raise Cancelled()
     ranked = sorted(seen.items(), key=lambda kv: (kv[1][0], kv[0]))
     best_x, (best_j, best_row) = ranked[0]
     candidates = [(x, j, row) for x, (j, row) in ranked[:CANDIDATES]]
@@ -273,3 +275,15 @@ def _simplex(x, bounds):
 def feasible(optimum):
     """True when the best design keeps every constraint (and the engine accepted it)."""
     return optimum.candidates[0][1] < PENALTY
+
+
+#: the variables when the user names none: the parameters that shape the flank
+SHAPE_KEYS = {"double_arc": ("r1", "c1", "e1", "r2", "c2", "e2"), "tri_arc": ("r1", "c1", "e1", "r2", "c2", "e2"),
+              "involute": ("pressure_angle",), "s_tooth": ("kappa",)}
+
+
+def default_variables(design):
+    """``tooth.KEY`` of the form's shape parameters; omega* and the neutral offset for
+    a custom outline."""
+    keys = SHAPE_KEYS.get(design.tooth["form"])
+    return ["tooth." + k for k in keys] if keys else ["omega_star", "neutral_offset"]

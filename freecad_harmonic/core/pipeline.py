@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import envelope, fitting, profile, verify
+from . import verdict as verdicts
 from .envelope import Boundary
 from .errors import Refusal
 from .figures import meshing_figures
@@ -50,7 +51,11 @@ class Result:
         b = self.boundary
         return np.column_stack([b.r * np.sin(b.theta), b.r * np.cos(b.theta)])
 
-    def report(self):
+    def verdict(self, limits=None):
+        """The design's verdict (:mod:`.verdict`) from its figures and the thresholds."""
+        return verdicts.assess(self.design, self.figures, limits)
+
+    def report(self, limits=None):
         d = self.design
         fits = {}
         for method, sides in self.fits.items():
@@ -64,6 +69,8 @@ class Result:
             "design": d.to_dict(),
             "derived": d.derived(),
             "figures": self.figures,
+            "verdict": verdicts.as_dict(self.verdict(limits)),
+            "thresholds": verdicts.thresholds(limits),
             "fits": fits,
             "fit_band_um": [d.backlash * 1e3, (d.backlash + d.fit_tol) * 1e3],
             "penetration_limit_um": verify.PENETRATION * d.module * 1e3,

@@ -48,7 +48,7 @@ def write_json(path, data):
         fh.write(text + "\n")
 
 
-def write_envelope_outputs(result, out_dir):
+def write_envelope_outputs(result, out_dir, limits=None):
     """envelope.csv, profile.csv, flexspline_tooth.csv and report.json of one result;
     returns their paths."""
     os.makedirs(out_dir, exist_ok=True)
@@ -57,16 +57,50 @@ def write_envelope_outputs(result, out_dir):
     write_points(paths["envelope.csv"], result.envelope_points())
     write_points(paths["profile.csv"], result.profile)
     write_points(paths["flexspline_tooth.csv"], result.outline)  # the swept outline, tooth frame
-    write_json(paths["report.json"], result.report())
+    write_json(paths["report.json"], result.report(limits))
     return paths
 
 
-def write_sweep_outputs(rows, out_dir):
-    os.makedirs(out_dir, exist_ok=True)
-    path = os.path.join(out_dir, "sweep.csv")
+def write_table(path, rows):
+    """CSV of a list of flat dicts (the first row's keys as the header)."""
     with open(path, "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    write_json(os.path.join(out_dir, "sweep.json"), rows)
     return path
+
+
+def write_study_outputs(study, out_dir):
+    """sweep.csv (one row per design: values, figures, verdict, findings) and
+    sweep.json (the base design, thresholds and every row with its findings)."""
+    os.makedirs(out_dir, exist_ok=True)
+    write_json(os.path.join(out_dir, "sweep.json"), study.to_json())
+    return write_table(os.path.join(out_dir, "sweep.csv"), study.table_rows())
+
+
+def write_optimize_outputs(optimum, out_dir):
+    """best_design.json (ready for ``envelope`` / ``build``), candidates.csv (the best
+    distinct designs) and optimize.json (problem, history, start and best rows)."""
+    os.makedirs(out_dir, exist_ok=True)
+    p = optimum.problem
+    write_json(os.path.join(out_dir, "best_design.json"), optimum.best)
+    rows = []
+    for rank, (x, objective, row) in enumerate(optimum.candidates, 1):
+        f = row["figures"] or {}
+        rows.append({"rank": rank, **dict(zip(p.keys, x)), "objective": objective,
+                     **{k: f.get(k) for k in ("teeth_in_contact", "contact_width_deg", "meshing_depth",
+                                              "max_meshing_out_gap", "min_clearance", "tip_clearance_minor")},
+                     "verdict": row["verdict"], "findings": "; ".join(x["text"] for x in row["findings"])})
+    write_table(os.path.join(out_dir, "candidates.csv"), rows)
+    write_json(os.path.join(out_dir, "optimize.json"), {
+        "goal": p.goal, "variables": [{"key": k, "low": lo, "high": hi} for k, lo, hi in p.variables],
+        "constraints": {"min_clearance_mm": p.min_clearance, "tip_clearance_m": p.tip_clearance,
+                        "depth_m": p.depth if p.depth is not None else "thresholds.depth_min x tooth height"},
+        "thresholds": p.limits, "status": optimum.status, "evaluations": optimum.evaluations,
+        "seconds": optimum.seconds, "start": _slim(optimum.start_row), "best": _slim(optimum.best_row),
+        "history": [{"evaluations": e, "objective": j, "goal": g} for e, j, g in optimum.history]})
+    return out_dir
+
+
+def _slim(row):
+    return {k: v for k, v in row.items() if k not in ("envelope", "profile")}

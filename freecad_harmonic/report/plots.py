@@ -7,7 +7,7 @@ files render with Agg and no display is needed.
   final profile with its tip and root circles; left the whole tooth space, right a
   zoom on the right working flank.
 - :func:`deviation_figure`: the signed deviation of each fit along each flank.
-- :func:`omega_figure`: the omega* study: tooth spaces overlaid, and the figures.
+Studies and the optimiser are drawn by :mod:`.study_plots`.
 All plot coordinates are mm relative to the pitch circle of the circular spline.
 """
 import os
@@ -17,7 +17,6 @@ from matplotlib import colormaps
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
-from ..core.design import OMEGA_WINDOW
 from ..core.figures import working_rays
 from ..core.fitting import evaluate
 
@@ -84,10 +83,6 @@ def envelope_figure(result, path):
 
 def deviation_figure(result, path):
     return _save(draw_deviation, path, (12, 4.2), result)
-
-
-def omega_figure(results, rows, path):
-    return _save(draw_omega, path, (13, 5.2), results, rows)
 
 
 def draw_envelope(fig, result):
@@ -162,37 +157,3 @@ def draw_deviation(fig, result):
     lim = 3 * band
     axes[0].set_ylim(-lim, lim)
     fig.subplots_adjust(left=0.06, right=0.99, bottom=0.12, top=0.93, wspace=0.05)  # no tight_layout: one draw
-
-
-def draw_omega(fig, results, rows):
-    """The study's picture; refused designs (None results, rows without figures) are
-    left out of it (the table says why)."""
-    kept = [(res, row) for res, row in zip(results, rows) if res is not None]
-    results, rows = [k[0] for k in kept], [k[1] for k in kept]
-    ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.3, 1]})
-    colors = colormaps["plasma"](np.linspace(0.1, 0.85, max(len(results), 1)))
-    for res, col in zip(results, colors):
-        y0 = res.design.r_g
-        env = res.envelope_points()
-        ax0.plot(env[:, 0], env[:, 1] - y0, color=col, lw=1.2, label=f"omega* = {res.design.omega_star:g}")
-        ax0.plot(res.profile[:, 0], res.profile[:, 1] - y0, color=col, lw=0.6, ls="--")
-    ax0.set_aspect("equal")
-    ax0.set_xlabel("X_G [mm]")
-    ax0.set_ylabel("Y_G - r_G [mm]")
-    ax0.set_title("envelopes (solid) and final profiles (dashed)", fontsize=9)
-    if results:
-        ax0.legend(fontsize=8)
-    om = [r["omega_star"] for r in rows]
-    ax1.plot(om, [r["meshing_depth"] * 1e3 for r in rows], "o-", label="meshing depth [um]")
-    ax1.plot(om, [r["max_meshing_out_gap"] * 1e3 for r in rows], "s-", label="largest meshing-out gap [um]")
-    ax1.set_xlabel("omega*")
-    ax1.set_ylabel("um")
-    ax1.axvspan(*OMEGA_WINDOW, color="tab:green", alpha=0.08, label="recommended window")
-    ax2 = ax1.twinx()
-    ax2.plot(om, [r["teeth_in_contact"] for r in rows], "^-", color="tab:red", label="tooth pairs in contact")
-    ax2.set_ylabel("tooth pairs in contact (per flank)")
-    h1, l1 = ax1.get_legend_handles_labels()
-    h2, l2 = ax2.get_legend_handles_labels()
-    ax1.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper left")
-    ax1.grid(alpha=0.3)
-    fig.tight_layout()

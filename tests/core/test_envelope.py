@@ -4,6 +4,7 @@ extraction, and the rack limit of Ishikawa's S-tooth."""
 import numpy as np
 import pytest
 
+from freecad_harmonic.core.teeth import double_arc
 from freecad_harmonic.core import Design, run_design
 from freecad_harmonic.core.envelope import polar_boundary
 from freecad_harmonic.core.kinematics import wave_generator
@@ -19,7 +20,7 @@ def liu_flat_top():
     """Liu's double-arc tooth (Machines 2025) with a flat, sharp-cornered tip land,
     as the points a user would paste: m 0.5, Z 100/102, e = ds + hf = 0.725 mm."""
     d = Design.from_dict({"module": 0.5, "z_flex": 100, "z_circular": 102, "neutral_offset": 0.725,
-                          "tooth": {"form": "double_arc", "tip_fillet": 0.0}})
+                          "tooth": {"form": "double_arc", "tip_fillet": 0.0, **double_arc.LIU}})
     return d.outline().tolist()
 
 

@@ -162,6 +162,8 @@ def test_a_killed_run_leaves_the_previous_results(tmp_path, sig, code):
 def test_a_sweep_keeps_going_past_a_refused_value(tmp_path):
     proc = _cli(tmp_path, "sweep", "--omega", "0.9", "1e-9", "--out", str(tmp_path / "s"))
     assert proc.returncode == 0, proc.stderr
-    rows = json.loads((tmp_path / "s" / "sweep.json").read_text())
-    assert rows[0]["verdict"] == "inside window" and rows[1]["verdict"].startswith("refused: omega_star")
-    assert rows[1]["meshing_depth"] is None and (tmp_path / "s" / "omega_study.png").stat().st_size > 10000
+    rows = json.loads((tmp_path / "s" / "sweep.json").read_text())["rows"]
+    assert rows[0]["figures"] is not None and rows[0]["verdict"] != "fails"
+    assert rows[1]["verdict"] == "fails" and rows[1]["figures"] is None
+    assert [f["name"] for f in rows[1]["findings"]] == ["no_mesh"] and "omega_star" in rows[1]["reason"]
+    assert (tmp_path / "s" / "study.png").stat().st_size > 10000

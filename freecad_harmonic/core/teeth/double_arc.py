@@ -13,8 +13,16 @@ is, from the tip down:
 - the concave arc, radius r2, centre O2 = (pi m / 2 + c2, e + e2);
 - a root fillet and the root circle r_F - h_f m up to the half pitch.
 Liu's published values (m = 0.5: r1 = 0.685, c1 = 0.332, e1 = 0.155, r2 = 0.785,
-c2 = 0.330, e2 = 0.134 mm) divided by m are the defaults. Liu does not publish the
-addendum and dedendum; 0.8 m and 1.0 m are this project's choice.
+c2 = 0.330, e2 = 0.134 mm) divided by m are ``LIU`` (docs/examples/liu.json). Liu does
+not publish the addendum and dedendum; 0.8 m and 1.0 m are this project's choice.
+
+The defaults are not Liu's: at e = 0 and omega* = 1 his tooth forms the envelope
+over 1.3 deg of wave-generator angle only (1.4 tooth pairs in contact at Z_F = 200).
+They come from this project's optimiser (``optimize``, goal: most tooth pairs,
+Liu's values as the start, 2026-12-15), with r1 and r2 then reduced by 0.5 % so that
+the common tangent keeps an inclination margin (the optimum lies where it
+degenerates): 33 tooth pairs at omega* = 1, 69 at 0.9, 64 at 0.8, every one with a
+verdict of good, on the default gear.
 """
 import numpy as np
 
@@ -22,13 +30,16 @@ from ..errors import DesignError
 from ..params import Param
 from .geometry import arc, flex_arc, flex_angle, join, mirror_half, round_corner
 
+#: Liu's published arcs (Machines 2025, 13, 535) in multiples of m
+LIU = {"r1": 1.37, "c1": 0.664, "e1": 0.31, "r2": 1.57, "c2": 0.66, "e2": 0.268}
+
 PARAMS = [
-    Param("r1", 1.37, "m", "convex (addendum) arc radius / m", low=0.05, high=10.0),
-    Param("c1", 0.664, "m", "convex arc centre: distance left of the tooth axis / m", low=-5.0, high=5.0),
-    Param("e1", 0.31, "m", "convex arc centre: distance below the pitch line / m", low=-5.0, high=5.0),
-    Param("r2", 1.57, "m", "concave (dedendum) arc radius / m", low=0.05, high=10.0),
-    Param("c2", 0.66, "m", "concave arc centre: distance right of the half pitch / m", low=-5.0, high=5.0),
-    Param("e2", 0.268, "m", "concave arc centre: distance above the pitch line / m", low=-5.0, high=5.0),
+    Param("r1", 1.464, "m", "convex (addendum) arc radius / m", low=0.05, high=10.0),
+    Param("c1", 0.872, "m", "convex arc centre: distance left of the tooth axis / m", low=-5.0, high=5.0),
+    Param("e1", 0.091, "m", "convex arc centre: distance below the pitch line / m", low=-5.0, high=5.0),
+    Param("r2", 1.786, "m", "concave (dedendum) arc radius / m", low=0.05, high=10.0),
+    Param("c2", 0.816, "m", "concave arc centre: distance right of the half pitch / m", low=-5.0, high=5.0),
+    Param("e2", 0.113, "m", "concave arc centre: distance above the pitch line / m", low=-5.0, high=5.0),
     Param("addendum", 0.8, "m", "addendum coefficient h_a", low=0.1, high=2.0),
     Param("dedendum", 1.0, "m", "dedendum coefficient h_f", low=0.1, high=3.0),
     Param("root_fillet", 0.2, "m", "root fillet radius coefficient", low=0.0, high=1.0),

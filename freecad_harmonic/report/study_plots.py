@@ -1,0 +1,140 @@
+"""Pictures of design studies and of the optimiser (Matplotlib, no pyplot).
+
+- :func:`draw_study`: one parameter: the tooth spaces coloured by the value (a colour
+  bar, readable for 50 values), and the figures against the value with the verdict
+  of every design marked (green good, orange warnings, red fails) and the failing
+  stretches shaded.
+- :func:`draw_map`: two parameters: a heat map of each figure (tooth pairs in
+  contact, meshing depth, true minimum clearance, meshing-out gap), the designs with
+  warnings hatched with dots and the failing ones with crosses; refused designs grey.
+- :func:`draw_convergence`: the optimiser's best goal value against the designs
+  evaluated, with the starting design's value.
+"""
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.cm import ScalarMappable
+from matplotlib.colors import Normalize
+from matplotlib.patches import Patch
+
+from ..core.design import OMEGA_WINDOW
+from ..core.optimize import GOALS, PENALTY
+from ..core.study import MAP_FIGURES
+from .plots import _save
+
+VERDICT_COLOURS = {"good": "tab:green", "warnings": "tab:orange", "fails": "tab:red"}
+TITLES = {
+    "teeth_in_contact": ("tooth pairs in contact", 1.0, ""),
+    "meshing_depth": ("meshing depth", 1e3, "um"),
+    "min_clearance": ("true minimum clearance", 1e3, "um"),
+    "max_meshing_out_gap": ("largest meshing-out gap", 1e3, "um"),
+}
+
+
+def _label(key):
+    return key.replace("tooth.", "tooth ").replace("_", " ")
+
+
+def draw_study(fig, study):
+    ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.2, 1]})
+    values = np.array(study.values, dtype=float)
+    norm = Normalize(values.min(), values.max() if values.max() > values.min() else values.min() + 1)
+    cmap = colormaps["viridis"]
+    for v, row in zip(values, study.rows):
+        if row.get("envelope") is None:
+            continue
+        env, prof = np.array(row["envelope"]), np.array(row["profile"])
+        ax0.plot(env[:, 0], env[:, 1] - row["r_g"], color=cmap(norm(v)), lw=0.9)
+        ax0.plot(prof[:, 0], prof[:, 1] - row["r_g"], color=cmap(norm(v)), lw=0.5, ls="--")
+    ax0.set_aspect("equal")
+    ax0.set_xlabel("X_G [mm]")
+    ax0.set_ylabel("Y_G - r_G [mm]")
+    ax0.set_title("envelopes (solid) and final profiles (dashed)", fontsize=9)
+    fig.colorbar(ScalarMappable(norm, cmap), ax=ax0, label=_label(study.param), shrink=0.8)
+
+    ok = [i for i, r in enumerate(study.rows) if r["figures"]]
+    x = values[ok]
+    fig_of = lambda key, scale: np.array([study.rows[i]["figures"][key] * scale for i in ok])  # noqa: E731
+    if ok:
+        ax1.plot(x, fig_of("meshing_depth", 1e3), "-", color="tab:blue", lw=1, label="meshing depth [um]")
+        ax1.plot(x, fig_of("max_meshing_out_gap", 1e3), "-", color="tab:purple", lw=1,
+                 label="largest meshing-out gap [um]")
+    ax1.set_xlabel(_label(study.param))
+    ax1.set_ylabel("um")
+    ax2 = ax1.twinx()
+    if ok:
+        ax2.plot(x, fig_of("teeth_in_contact", 1.0), "-", color="0.2", lw=1.2, label="tooth pairs in contact")
+        colours = [VERDICT_COLOURS[study.rows[i]["verdict"]] for i in ok]
+        ax2.scatter(x, fig_of("teeth_in_contact", 1.0), c=colours, s=22, zorder=5, edgecolors="k", linewidths=0.3)
+    ax2.set_ylabel("tooth pairs in contact (weaker flank)")
+    step = np.min(np.diff(np.sort(values))) if len(values) > 1 else 1.0
+    for v, row in zip(values, study.rows):
+        if row["verdict"] == "fails":
+            ax1.axvspan(v - step / 2, v + step / 2, color="tab:red", alpha=0.12, lw=0)
+    if study.param == "omega_star":
+        ax1.axvspan(*OMEGA_WINDOW, color="tab:green", alpha=0.06)
+    handles = ax1.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
+    handles += [Patch(color=c, label=f"verdict: {k}") for k, c in VERDICT_COLOURS.items()]
+    ax1.legend(handles=handles, fontsize=7, loc="center right", framealpha=0.85)
+    ax1.grid(alpha=0.3)
+    refused = len(study.rows) - len(ok)
+    ax1.set_title(f"{len(study.rows)} designs, {refused} refused (shaded; the table says why)", fontsize=9)
+    fig.tight_layout()
+
+
+def draw_map(fig, study):
+    axes = fig.subplots(2, 2).ravel()
+    x, y = np.array(study.values, dtype=float), np.array(study.values2, dtype=float)
+    verdict = study.verdict_grid()
+    for ax, key in zip(axes, MAP_FIGURES):
+        title, scale, unit = TITLES[key]
+        z = np.ma.masked_invalid(study.grid(key) * scale)
+        cmap = colormaps["viridis"].copy()
+        cmap.set_bad("0.8")
+        mesh = ax.pcolormesh(x, y, z, shading="nearest", cmap=cmap)
+        fig.colorbar(mesh, ax=ax, label=f"{title} [{unit}]" if unit else title)
+        for code, hatch in ((1, ".."), (2, "xx")):
+            mask = (verdict == code).astype(float)
+            if mask.any() and len(x) > 1 and len(y) > 1:
+                ax.contourf(x, y, mask, levels=[0.5, 1.5], colors="none", hatches=[hatch])
+                ax.contour(x, y, mask, levels=[0.5], colors="k", linewidths=0.6)
+        ax.set_xlabel(_label(study.param))
+        ax.set_ylabel(_label(study.param2))
+        ax.set_title(title, fontsize=9)
+    handles = [Patch(facecolor="white", edgecolor="k", hatch="..", label="warnings"),
+               Patch(facecolor="white", edgecolor="k", hatch="xx", label="fails"),
+               Patch(facecolor="0.8", label="refused (no figures)")]
+    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=8)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+
+
+def draw_convergence(fig, optimum):
+    ax = fig.subplots()
+    figure, sign, unit, words = GOALS[optimum.problem.goal]
+    scale = 1e3 if unit == "mm" else 1.0
+    shown = "um" if unit == "mm" else unit
+    ev = [h[0] for h in optimum.history]
+    best = [h[2] * scale if h[2] is not None and h[1] < PENALTY else np.nan for h in optimum.history]
+    ax.step(ev, best, where="post", color="tab:blue", lw=1.4, label="best feasible design")
+    start = optimum.goal_value(optimum.start_row)
+    if start is not None:
+        ax.axhline(start * scale, color="0.4", ls="--", lw=1, label=f"starting design: {start * scale:.4g} {shown}")
+    final = optimum.goal_value(optimum.best_row)
+    if final is not None:
+        ax.plot([ev[-1]], [final * scale], "o", color="tab:red", label=f"best: {final * scale:.4g} {shown}")
+    ax.set_xlabel("designs evaluated")
+    ax.set_ylabel(f"{figure.replace('_', ' ')} [{shown}]")
+    ax.set_title(f"goal: {words}; {optimum.evaluations} designs in {optimum.seconds:.1f} s ({optimum.status})",
+                 fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+
+
+def study_figure(study, path):
+    if study.is_map:
+        return _save(draw_map, path, (12, 9), study)
+    return _save(draw_study, path, (13, 5.2), study)
+
+
+def convergence_figure(optimum, path):
+    return _save(draw_convergence, path, (8, 4.8), optimum)

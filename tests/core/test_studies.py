@@ -1,0 +1,259 @@
+"""Verdicts, studies of any parameter, maps, the optimiser, and where they run.
+
+Thresholds and figures are compared with numbers derived here independently: the
+tooth height from the form's addendum and dedendum, clearances from the brute force
+of tests/core/brute.py, the ratio of contact from the tooth counts."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from freecad_harmonic.core import Design, DesignError, run_design
+from freecad_harmonic.core.design import DesignWarning
+from freecad_harmonic.core import optimize as opt
+from freecad_harmonic.core import study, verdict
+from freecad_harmonic.core.runner import Cancelled, Runner
+from freecad_harmonic.core.verify import PENETRATION
+
+from . import brute
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+@pytest.fixture(scope="module")
+def default():
+    return run_design(Design())
+
+
+def _names(row):
+    return [f["name"] for f in row["findings"]]
+
+
+# ---- verdicts ---------------------------------------------------------------------
+def test_the_default_design_meshes_well_and_the_brute_force_agrees(default):
+    d = default.design
+    v = default.verdict()
+    assert v.overall == verdict.GOOD and not v.findings
+    # many pairs: at least a tenth of the teeth; no interference by an independent check
+    assert default.figures["teeth_in_contact"] >= 0.1 * d.z_flex
+    assert brute.penetration(default) <= PENETRATION * d.module
+
+
+def test_designs_that_do_not_mesh_fail():
+    for data in ({"omega_star": 1e-3}, {"omega_star": 0.05, "tip_clearance": 1.0}):
+        row = study.evaluate((data, None, False))
+        assert row["verdict"] == verdict.FAILS and row["figures"] is None
+        assert _names(row) == ["no_mesh"], row["reason"]
+
+
+def test_a_penetrated_fit_fails_as_interference():
+    # a degree-3 polynomial cannot follow the flank: the check finds the tooth inside it
+    row = study.evaluate(({"fit_method": "polynomial", "poly_degree": 3}, None, False))
+    assert row["verdict"] == verdict.FAILS and _names(row) == ["interference"], row["reason"]
+
+
+def test_an_invalid_study_value_fails_with_its_reason():
+    row = study.evaluate(({"tooth": {"form": "double_arc", "r1": 9.0}}, None, False))
+    assert row["verdict"] == verdict.FAILS and _names(row) == ["invalid"] and "tooth." in row["reason"]
+
+
+def test_jumping_risk_against_the_tooth_height():
+    # h of the double-arc tooth is (addendum + dedendum) m = 1.8 m; omega* 0.5 meshes shallower than h / 2
+    with pytest.warns(DesignWarning):
+        res = run_design(Design(omega_star=0.5))
+    h = 1.8 * res.design.module
+    assert abs(res.figures["flexspline_tooth_height"] - h) < 1e-3 * h
+    findings = res.verdict().findings
+    depth = [f for f in findings if f.figure == "meshing_depth"]
+    assert depth and depth[0].name == "jumping_risk" and depth[0].threshold == pytest.approx(0.5 * h * 1e3, rel=1e-3)
+
+
+@settings(max_examples=30, deadline=None, derandomize=True, database=None)
+@given(st.floats(-0.01, 0.01), st.floats(0, 2), st.floats(0, 0.3), st.floats(0, 1), st.floats(0, 0.5))
+def test_each_finding_fires_exactly_when_its_rule_holds(c, depth, gap, tip, share):
+    res = _DEFAULT_RESULT[0] if _DEFAULT_RESULT else _DEFAULT_RESULT.append(run_design(Design())) or \
+        _DEFAULT_RESULT[0]
+    f, m, z = res.figures, res.design.module, res.design.z_flex
+    h = f["flexspline_tooth_height"]
+    limits = {"min_clearance": c, "depth_min": depth, "gap_max": gap, "tip_clearance_min": tip,
+              "contact_share_min": share}
+    got = {(x.name, x.figure) for x in res.verdict(limits).findings}
+    want = set()
+    if f["min_clearance"] < c * m:
+        want.add(("interference", "min_clearance"))
+    if f["meshing_depth"] < depth * h:
+        want.add(("jumping_risk", "meshing_depth"))
+    if f["max_meshing_out_gap"] > gap * h:
+        want.add(("jumping_risk", "max_meshing_out_gap"))
+    if f["tip_clearance_minor"] < tip * m:
+        want.add(("tip_interference_risk", "tip_clearance_minor"))
+    if f["teeth_in_contact"] < share * z:
+        want.add(("small_contact_zone", "teeth_in_contact"))
+    assert got == want
+    overall = verdict.FAILS if ("interference", "min_clearance") in want else \
+        (verdict.WARNINGS if want else verdict.GOOD)
+    assert res.verdict(limits).overall == overall
+
+
+_DEFAULT_RESULT = []
+
+
+def test_bad_thresholds_are_refused_in_one_line():
+    with pytest.raises(DesignError, match=r"thresholds.depth_min: .*out of range"):
+        verdict.thresholds({"depth_min": -1})
+    with pytest.raises(DesignError, match=r"thresholds.nope: unknown key"):
+        verdict.thresholds({"nope": 1})
+
+
+def test_teeth_in_contact_counts_runs_of_forming_positions_only():
+    from freecad_harmonic.core.figures import contact_width
+
+    step = np.radians(1.0)
+    run = np.radians(np.arange(0.0, 10.0, 0.25))          # 10 deg formed continuously
+    stray = np.radians([60.0])                              # one graze far away
+    assert contact_width(np.concatenate([run, stray]), step) == pytest.approx(np.radians(9.75))
+    assert contact_width(np.radians([0.0, 30.0, 60.0]), step) == 0.0
+
+
+# ---- studies ----------------------------------------------------------------------
+def test_any_key_can_be_studied_and_z_flex_keeps_the_difference():
+    d = Design()
+    assert "tooth.r1" in study.keys(d) and "neutral_offset" in study.keys(d)
+    with pytest.raises(DesignError, match="param: 'tooth.kappa' cannot be varied"):
+        study.run(d, "tooth.kappa", [1.0])
+    data = study.vary(d.to_dict(), "z_flex", 160)
+    assert (data["z_flex"], data["z_circular"]) == (160, 162)
+    assert study.vary(d.to_dict(), "tooth.r1", 1.5)["tooth"]["r1"] == 1.5
+
+
+def test_a_map_has_one_row_per_pair_in_order():
+    with Runner(workers=1) as r:
+        s = study.run(Design(), "omega_star", [0.9, 1.0], "neutral_offset", [0.0, 0.1, 0.2], runner=r)
+    assert s.grid("teeth_in_contact").shape == (3, 2) and len(s.table_rows()) == 6
+    rows = s.table_rows()
+    assert [(r["omega_star"], r["neutral_offset"]) for r in rows] == \
+        [(w, e) for e in (0.0, 0.1, 0.2) for w in (0.9, 1.0)]
+    single = study.evaluate((study.vary(study.vary(Design().to_dict(), "omega_star", 1.0), "neutral_offset", 0.2),
+                             None, False))
+    assert s.rows[5]["figures"] == single["figures"]
+
+
+def test_pool_and_one_process_give_identical_rows():
+    values = [0.8, 0.95, 1.0, 1.1]
+    with Runner(workers=1) as r:
+        one = study.run(Design(), "omega_star", values, runner=r)
+    with Runner(workers=2) as r:
+        pool = study.run(Design(), "omega_star", values, runner=r)
+    assert one.rows == pool.rows
+
+
+def test_a_dask_local_cluster_gives_identical_rows():
+    distributed = pytest.importorskip("distributed", reason="python3-distributed is not installed")
+    values = [0.85, 1.0, 1.15]
+    with Runner(workers=1) as r:
+        one = study.run(Design(), "tooth.c1", values, runner=r)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
+        with Runner(scheduler=c.scheduler_address) as r:
+            remote = study.run(Design(), "tooth.c1", values, runner=r)
+            assert r.describe().startswith("Dask cluster")
+    assert remote.rows == one.rows
+
+
+def test_cancel_stops_a_study():
+    with Runner(workers=1) as r, pytest.raises(Cancelled):
+        study.run(Design(), "omega_star", [0.9, 1.0, 1.1], runner=r, cancel=lambda: True)
+
+
+def test_sweep_cli_map_and_tooth_key(tmp_path):
+    out = tmp_path / "map"
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "sweep", "--param", "tooth.c1", "--range",
+                           "0.8", "0.9", "3", "--param2", "omega_star", "--values2", "0.9", "1.0",
+                           "--workers", "2", "--out", str(out)], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads((out / "sweep.json").read_text())
+    assert data["param"] == "tooth.c1" and data["param2"] == "omega_star" and len(data["rows"]) == 6
+    assert all(r["verdict"] in ("good", "warnings", "fails") for r in data["rows"])
+    assert (out / "study.png").stat().st_size > 30000 and "verdict" in (out / "sweep.csv").read_text()
+
+
+def test_sweep_cli_refuses_an_unknown_key_in_one_line(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "sweep", "--param", "tooth.nope", "--values",
+                           "1", "--out", str(tmp_path / "x")], cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1 and "tooth.r1" in proc.stderr
+
+
+# ---- the optimiser ----------------------------------------------------------------
+def _small(design=None, **kw):
+    design = design or Design(tooth={"form": "double_arc", **__import__(
+        "freecad_harmonic.core.teeth.double_arc", fromlist=["LIU"]).LIU})
+    return opt.Problem(design, [("omega_star", 0.75, 1.1), ("neutral_offset", 0.0, 0.4)], goal="pairs", **kw)
+
+
+def test_the_optimiser_improves_liu_tooth_and_its_best_passes_the_brute_force():
+    with Runner(workers=2) as r:
+        best = opt.optimize(_small(), r, popsize=5, maxiter=4)
+    start, end = best.start_row["figures"]["teeth_in_contact"], best.best_row["figures"]["teeth_in_contact"]
+    assert end > 2 * start and opt.feasible(best)
+    res = run_design(Design.from_dict(best.best))  # rerun independently of the optimiser's workers
+    assert res.figures["teeth_in_contact"] == pytest.approx(end, rel=1e-8)
+    assert brute.penetration(res) <= PENETRATION * res.design.module
+    assert best.history and best.history[-1][1] <= best.history[0][1]  # never worse
+
+
+def test_the_optimiser_gives_the_same_design_on_one_process_and_on_a_pool():
+    with Runner(workers=1) as r:
+        one = opt.optimize(_small(), r, popsize=4, maxiter=2, polish=False)
+    with Runner(workers=2) as r:
+        pool = opt.optimize(_small(), r, popsize=4, maxiter=2, polish=False)
+    assert one.best == pool.best and one.history == pool.history
+
+
+def test_the_optimiser_respects_a_constraint():
+    with Runner(workers=2) as r:
+        best = opt.optimize(_small(depth=1.45), r, popsize=4, maxiter=3, polish=False)
+    for x, j, row in best.candidates:
+        if j < opt.PENALTY:
+            assert row["figures"]["meshing_depth"] >= 1.45 * 0.2
+
+
+def test_the_optimiser_can_be_cancelled():
+    calls = []
+    with Runner(workers=1) as r:
+        best = opt.optimize(_small(), r, popsize=4, maxiter=50, cancel=lambda: calls.append(1) or len(calls) > 12)
+    assert best.status == "cancelled" and 8 <= best.evaluations < 4 * 2 * 4 and best.best_row["figures"]
+
+
+def test_bad_optimiser_input_is_one_line():
+    d = Design()
+    with pytest.raises(DesignError, match="goal"):
+        opt.Problem(d, [("omega_star", None, None)], goal="fastest")
+    with pytest.raises(DesignError, match="omega_star: bounds 2..1"):
+        opt.Problem(d, [("omega_star", 2.0, 1.0)])
+    with pytest.raises(DesignError, match="z_flex: integer"):
+        opt.Problem(d, [("z_flex", 100, 300)])
+
+
+def test_optimize_cli_writes_a_design_that_envelope_accepts(tmp_path):
+    out = tmp_path / "opt"
+    cfg = tmp_path / "liu.json"
+    cfg.write_text((open(os.path.join(ROOT, "docs", "examples", "liu.json")).read()))
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "optimize", "--config", str(cfg),
+                           "--var", "omega_star=0.8:1.1", "--var", "tooth.c1", "--popsize", "4",
+                           "--generations", "3", "--out", str(out)], cwd=ROOT, capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    for name in ("best_design.json", "candidates.csv", "optimize.json", "convergence.png"):
+        assert (out / name).stat().st_size > 100, name
+    again = subprocess.run([sys.executable, "-m", "freecad_harmonic", "envelope", "--config",
+                            str(out / "best_design.json"), "--out", str(tmp_path / "env")], cwd=ROOT,
+                           capture_output=True, text=True, timeout=120)
+    assert again.returncode == 0, again.stderr
+    report = json.loads((tmp_path / "env" / "report.json").read_text())
+    assert report["verdict"]["overall"] in ("good", "warnings")
+    assert report["figures"]["min_clearance"] >= 0
