@@ -111,6 +111,12 @@ class HarmonicDrive:
                  ("ToothSpaceSketch", "App::PropertyString", "Body",
                   "name of the sketch of one tooth space (follows this feature)"),
                  ("Status", "App::PropertyString", "Results", "last recompute: ok or the error"),
+                 ("Verdict", "App::PropertyString", "Results",
+                  "good / warnings / fails: the findings against the default thresholds (README)"),
+                 ("Findings", "App::PropertyStringList", "Results",
+                  "each finding: the figure, its value and the threshold it was held to"),
+                 ("TeethInContact", "App::PropertyFloat", "Results",
+                  "tooth pairs in contact (weaker flank, both waves)"),
                  ("ShowFlexspline", "App::PropertyBool", "Bodies", "build the flexspline body"),
                  ("FlexsplineDeformed", "App::PropertyBool", "Bodies",
                   "flexspline deformed by the wave generator (else round, as made)"),
@@ -137,8 +143,8 @@ class HarmonicDrive:
         for name, ftype, _, doc in OUTPUTS:
             if name not in have:
                 obj.addProperty(ftype, name, "Results", doc)
-        for name in [o[0] for o in OUTPUTS] + ["Status", "ToothSpaceSketch", "FlexsplineBody",
-                                                 "WaveGeneratorBody"]:
+        for name in [o[0] for o in OUTPUTS] + ["Status", "Verdict", "Findings", "TeethInContact",
+                                                 "ToothSpaceSketch", "FlexsplineBody", "WaveGeneratorBody"]:
             obj.setEditorMode(name, 1)
             _output(obj, name)
         self._show_form_properties(obj)
@@ -275,6 +281,10 @@ class HarmonicDrive:
         f = result.figures
         for name, _, key, _ in OUTPUTS:
             setattr(obj, name, float(f[key]))
+        verdict = result.verdict()
+        obj.Verdict = verdict.overall
+        obj.Findings = [finding.text for finding in verdict.findings]
+        obj.TeethInContact = float(f["teeth_in_contact"])
         obj.Status = "ok"
 
 

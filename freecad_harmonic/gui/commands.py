@@ -87,11 +87,20 @@ class EnvelopePlot(_Command):
 
 class OmegaStudy(_Command):
     icon = "HarmonicDriveStudy.svg"
-    menu = "omega* study"
-    tip = "Compare the design at several radial deformation coefficients omega*"
+    menu = "Design study"
+    tip = "Compare the design at several values of a parameter (omega* by default), with verdicts"
 
     def Activated(self):
         self.run_dialog("hd_study = hd_dialogs.OmegaStudyDialog(drive); hd_study.show(); hd_study.run()")
+
+
+class OptimizeTooth(_Command):
+    icon = "HarmonicDriveStudy.svg"
+    menu = "Optimise the tooth"
+    tip = "Find the tooth parameters that best meet a goal (most tooth pairs in contact, ...) under constraints"
+
+    def Activated(self):
+        self.run_dialog("hd_optimize = hd_dialogs.OptimizeDialog(drive); hd_optimize.show()")
 
 
 class AnimateMeshing(_Command):
@@ -125,6 +134,7 @@ COMMANDS = {
     "HarmonicDrive_Edit": EditHarmonicDrive,
     "HarmonicDrive_EnvelopePlot": EnvelopePlot,
     "HarmonicDrive_OmegaStudy": OmegaStudy,
+    "HarmonicDrive_Optimize": OptimizeTooth,
     "HarmonicDrive_Animate": AnimateMeshing,
     "HarmonicDrive_Export": ExportDrive,
 }

@@ -45,19 +45,51 @@ class EnvelopeWindow(QtGui.QDialog):
             self.envelope.export(path)
 
 
+class _Work:
+    """Progress with cancel for work on the pool of processes (study, optimiser)."""
+
+    def __init__(self, parent, title):
+        self.dialog = QtGui.QProgressDialog(title, "Cancel", 0, 1000, parent)
+        self.dialog.setWindowModality(QtCore.Qt.WindowModal)
+        self.dialog.setMinimumDuration(500)
+
+    def step(self, done, total):
+        self.message(done / total, f"{done} of {total} designs")
+
+    def message(self, fraction, text):
+        self.dialog.setValue(int(fraction * 1000))
+        self.dialog.setLabelText(text)
+        QtGui.QApplication.processEvents()
+
+    def cancelled(self):
+        QtGui.QApplication.processEvents()
+        return self.dialog.wasCanceled()
+
+    def close(self):
+        self.dialog.close()
+
+
 class OmegaStudyDialog(QtGui.QDialog):
-    """Run the design at several omega*: the classic omega* comparison with measured numbers, a
-    combined figure and a verdict per row; CSV and PNG export."""
+    """A study of any parameter of the drive (omega* by default): the figures, the
+    verdict and its findings of every design, the study's picture; CSV and PNG export.
+    The designs run on a pool of processes (all cores); Cancel stops it."""
 
     def __init__(self, obj, parent=None):
         super().__init__(parent or Gui.getMainWindow())
         self.obj = obj
-        self.setWindowTitle("omega* study")
-        self.resize(1200, 800)
+        self.setWindowTitle("Design study")
+        self.resize(1250, 820)
         layout = QtGui.QVBoxLayout(self)
         row = QtGui.QHBoxLayout()
-        row.addWidget(QtGui.QLabel("omega* values:"))
+        row.addWidget(QtGui.QLabel("Parameter:"))
+        self.param = QtGui.QComboBox()
+        base = self._base()
+        self.param.addItems(study.keys(base) if base is not None else ["omega_star"])
+        self.param.setCurrentIndex(max(self.param.findText("omega_star"), 0))
+        row.addWidget(self.param)
+        row.addWidget(QtGui.QLabel("values:"))
         self.values = QtGui.QLineEdit(" ".join(f"{w:g}" for w in study.DEFAULT_OMEGAS))
+        self.values.setToolTip("numbers separated by spaces, or START:STOP:COUNT (e.g. 0.8:1.2:50)")
         row.addWidget(self.values)
         self.run_button = QtGui.QPushButton("Run")
         self.run_button.clicked.connect(self.run)
@@ -74,65 +106,214 @@ class OmegaStudyDialog(QtGui.QDialog):
         layout.addWidget(self.table)
         self.plot = PlotWidget(size=(13, 5.2))
         layout.addWidget(self.plot)
-        self.rows, self.results = [], []
+        self.result = None
+
+    def _base(self):
+        from ..core import Design, DesignError
+        try:
+            return Design.from_dict(self.obj.Proxy.design_dict(self.obj))
+        except DesignError as exc:
+            if hasattr(self, "message"):
+                self.message.setText(str(exc))
+            return None
+
+    def _values(self):
+        text = self.values.text().strip()
+        if text.count(":") == 2:
+            a, b, n = text.split(":")
+            return study.span(float(a), float(b), int(n))
+        return [float(v) for v in text.replace(",", " ").split()]
 
     def run(self):
+        from ..core import DesignError
+        from ..core.runner import Cancelled, Runner
         try:
-            omegas = [float(v) for v in self.values.text().replace(",", " ").split()]
+            values = self._values()
         except ValueError:
-            self.message.setText("omega* values: numbers separated by spaces, e.g. 0.8 1.0 1.2")
+            self.message.setText("values: numbers separated by spaces, or START:STOP:COUNT, e.g. 0.8:1.2:50")
             return False
-        from ..core import Design, DesignError
-        progress = QtGui.QProgressDialog("omega* study", "Cancel", 0, len(omegas), self)
-        progress.setMinimumDuration(1000)  # shown only for work longer than a second
-        base = Design.from_dict(self.obj.Proxy.design_dict(self.obj))
-        results = []
+        base = self._base()
+        if base is None:
+            return False
+        work = _Work(self, f"Study of {self.param.currentText()}")
         try:
-            for i, omega in enumerate(omegas):
-                if progress.wasCanceled():
-                    break
-                res, _ = study.sweep(base, [omega])
-                results += res
-                progress.setValue(i + 1)
-                QtGui.QApplication.processEvents()
+            with Runner() as runner:
+                self.result = study.run(base, self.param.currentText(), values, runner=runner,
+                                        progress=work.step, cancel=work.cancelled)
         except DesignError as exc:
             self.message.setText(str(exc))
             return False
+        except Cancelled:
+            self.message.setText("cancelled: nothing changed")
+            return False
         finally:
-            progress.close()
-        self.results, self.rows = results, [study.row(r) for r in results]
+            work.close()
         self.message.setText("")
         self._fill()
         return True
 
+    @property
+    def rows(self):
+        return self.result.table_rows() if self.result else []
+
     def _fill(self):
-        keys = [c[0] for c in study.COLUMNS] + ["verdict"]
-        heads = [f"{h} [{u}]" if u else h for _, h, u, _ in study.COLUMNS] + ["verdict"]
+        rows = self.rows
+        keys = [self.result.param] + [c[0] for c in study.COLUMNS] + ["verdict", "findings"]
+        heads = [self.result.param] + [f"{h} [{u}]" if u else h for _, h, u, _ in study.COLUMNS] + \
+            ["verdict", "findings"]
         self.table.setColumnCount(len(keys))
         self.table.setHorizontalHeaderLabels(heads)
-        self.table.setRowCount(len(self.rows))
+        self.table.setRowCount(len(rows))
         scale = {c[0]: c[3] for c in study.COLUMNS}
-        for i, r in enumerate(self.rows):
+        for i, r in enumerate(rows):
             for j, k in enumerate(keys):
                 v = r[k]
-                text = v if isinstance(v, str) else "-" if v is None else \
-                    (f"{int(v)}" if k == "contact_positions" else f"{v * scale[k]:.3f}")
+                if isinstance(v, str) or k == self.result.param:
+                    text = v if isinstance(v, str) else f"{v:.6g}"
+                elif v is None:
+                    text = "-"
+                else:
+                    text = f"{int(v)}" if k == "contact_positions" else f"{v * scale[k]:.3f}"
                 self.table.setItem(i, j, QtGui.QTableWidgetItem(text))
         self.table.resizeColumnsToContents()
-        self.plot.draw(plots.draw_omega, self.results, self.rows)
+        from ..report import study_plots
+        self.plot.draw(study_plots.draw_study, self.result)
 
     def export_csv(self, path=None):
         path = path or QtGui.QFileDialog.getSaveFileName(self, "Export table", "sweep.csv", "*.csv")[0]
         if path and self.rows:
-            files.write_sweep_outputs(self.rows, os.path.dirname(path) or ".")
-            os.replace(os.path.join(os.path.dirname(path) or ".", "sweep.csv"), path)
+            files.write_table(path, self.rows)
         return path
 
     def export_png(self, path=None):
-        path = path or QtGui.QFileDialog.getSaveFileName(self, "Export figure", "omega_study.png", "*.png")[0]
+        path = path or QtGui.QFileDialog.getSaveFileName(self, "Export figure", "study.png", "*.png")[0]
         if path:
             self.plot.export(path)
         return path
+
+
+class OptimizeDialog(QtGui.QDialog):
+    """The tooth optimiser on the selected drive: variables, goal and constraints;
+    progress with the time left and Cancel; Apply writes the best design to the drive
+    in one undo step."""
+
+    def __init__(self, obj, parent=None):
+        from ..core import optimize
+        super().__init__(parent or Gui.getMainWindow())
+        self.obj, self.best = obj, None
+        self.setWindowTitle(f"Optimise the tooth: {obj.Label}")
+        self.resize(900, 720)
+        layout = QtGui.QVBoxLayout(self)
+        self.base = OmegaStudyDialog._base(self)
+        keys = study.keys(self.base) if self.base is not None else []
+        chosen = optimize.default_variables(self.base) if self.base is not None else []
+        box = QtGui.QGroupBox("Variables (bounds: the default window of each)")
+        grid = QtGui.QGridLayout(box)
+        self.checks = {}
+        for n, key in enumerate(k for k in keys if k.startswith("tooth.") or k in ("omega_star", "neutral_offset")):
+            check = QtGui.QCheckBox(key)
+            check.setChecked(key in chosen)
+            grid.addWidget(check, n // 4, n % 4)
+            self.checks[key] = check
+        layout.addWidget(box)
+        form = QtGui.QFormLayout()
+        self.goal = QtGui.QComboBox()
+        for name, (_, _, _, words) in optimize.GOALS.items():
+            self.goal.addItem(words, name)
+        form.addRow("Goal:", self.goal)
+        self.clearance = self._spin(0.0, 1.0, 4, self.base.backlash if self.base else 0.0, " mm")
+        form.addRow("Minimum clearance >=", self.clearance)
+        self.tip = self._spin(0.0, 2.0, 3, 0.1, " m")
+        form.addRow("Tip clearance at the minor axis >=", self.tip)
+        self.depth = self._spin(0.0, 5.0, 3, 0.0, " m")
+        self.depth.setToolTip("0: the verdict's threshold, half the tooth height")
+        form.addRow("Meshing depth >= (0: half the tooth height)", self.depth)
+        self.generations = QtGui.QSpinBox()
+        self.generations.setRange(1, 500)
+        self.generations.setValue(optimize.MAXITER)
+        form.addRow("Generations:", self.generations)
+        layout.addLayout(form)
+        buttons = QtGui.QHBoxLayout()
+        self.run_button = QtGui.QPushButton("Run")
+        self.run_button.clicked.connect(self.run)
+        self.apply_button = QtGui.QPushButton("Apply to the drive")
+        self.apply_button.setEnabled(False)
+        self.apply_button.clicked.connect(self.apply)
+        buttons.addWidget(self.run_button)
+        buttons.addWidget(self.apply_button)
+        layout.addLayout(buttons)
+        self.message = QtGui.QLabel("")
+        self.message.setWordWrap(True)
+        layout.addWidget(self.message)
+        self.plot = PlotWidget(size=(8, 4.2))
+        layout.addWidget(self.plot)
+
+    @staticmethod
+    def _spin(lo, hi, decimals, value, suffix):
+        spin = QtGui.QDoubleSpinBox()
+        spin.setRange(lo, hi)
+        spin.setDecimals(decimals)
+        spin.setSingleStep(10 ** -decimals * 10)
+        spin.setValue(value)
+        spin.setSuffix(suffix)
+        return spin
+
+    def problem(self):
+        from ..core import optimize
+        return optimize.Problem(self.base, [(k, None, None) for k, c in self.checks.items() if c.isChecked()],
+                                goal=self.goal.currentData(), min_clearance=self.clearance.value(),
+                                tip_clearance=self.tip.value(), depth=self.depth.value() or None)
+
+    def run(self):
+        from ..core import DesignError, optimize
+        from ..core.runner import Cancelled, Runner
+        if self.base is None:
+            return False
+        work = _Work(self, "Optimising")
+        try:
+            problem = self.problem()
+            with Runner() as runner:
+                self.best = optimize.optimize(problem, runner, work.message, work.cancelled,
+                                              maxiter=self.generations.value())
+        except DesignError as exc:
+            self.message.setText(str(exc))
+            return False
+        except Cancelled:
+            self.message.setText("cancelled before a design was evaluated")
+            return False
+        finally:
+            work.close()
+        ok = optimize.feasible(self.best)
+        goal = optimize.GOALS[problem.goal]
+        start, end = self.best.goal_value(self.best.start_row), self.best.goal_value(self.best.best_row)
+        lines = [f"{self.best.evaluations} designs in {self.best.seconds:.1f} s ({self.best.status}); "
+                 f"{goal[0]}: {_num(start)} -> {_num(end)} {goal[2]}; verdict {self.best.best_row['summary']}"]
+        lines += [f"{k} = {v:.6g}" for k, v in zip(problem.keys, self.best.candidates[0][0])]
+        if not ok:
+            lines.insert(0, "no design met the constraints: nothing to apply")
+        self.message.setText("\n".join(lines))
+        self.apply_button.setEnabled(ok)
+        from ..report import study_plots
+        self.plot.draw(study_plots.draw_convergence, self.best)
+        return ok
+
+    def apply(self):
+        """The best design onto the drive, one undo step, then one recompute."""
+        if self.best is None:
+            return False
+        props = feature.properties_from_design(self.best.best)
+        doc = self.obj.Document
+        doc.openTransaction("Apply optimised tooth")
+        for name, value in props.items():
+            if feature.value(self.obj, name) != value:
+                setattr(self.obj, name, value)
+        doc.commitTransaction()
+        doc.recompute()
+        return True
+
+
+def _num(v):
+    return "-" if v is None else f"{v:.4g}"
 
 
 class MeshingAnimation(QtGui.QDialog):

@@ -14,7 +14,7 @@ import numpy as np
 from matplotlib import colormaps
 from matplotlib.cm import ScalarMappable
 from matplotlib.colors import Normalize
-from matplotlib.patches import Patch
+from matplotlib.patches import Patch, Rectangle
 
 from ..core.design import OMEGA_WINDOW
 from ..core.optimize import GOALS, PENALTY
@@ -92,11 +92,11 @@ def draw_map(fig, study):
         cmap.set_bad("0.8")
         mesh = ax.pcolormesh(x, y, z, shading="nearest", cmap=cmap)
         fig.colorbar(mesh, ax=ax, label=f"{title} [{unit}]" if unit else title)
-        for code, hatch in ((1, ".."), (2, "xx")):
-            mask = (verdict == code).astype(float)
-            if mask.any() and len(x) > 1 and len(y) > 1:
-                ax.contourf(x, y, mask, levels=[0.5, 1.5], colors="none", hatches=[hatch])
-                ax.contour(x, y, mask, levels=[0.5], colors="k", linewidths=0.6)
+        ex, ey = _edges(x), _edges(y)
+        for (j, i), code in np.ndenumerate(verdict):
+            if code:  # the cell of a design with warnings (dots) or failing (crosses)
+                ax.add_patch(Rectangle((ex[i], ey[j]), ex[i + 1] - ex[i], ey[j + 1] - ey[j], fill=False,
+                                       hatch=".." if code == 1 else "xx", lw=0.4, edgecolor="k"))
         ax.set_xlabel(_label(study.param))
         ax.set_ylabel(_label(study.param2))
         ax.set_title(title, fontsize=9)
@@ -105,6 +105,14 @@ def draw_map(fig, study):
                Patch(facecolor="0.8", label="refused (no figures)")]
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=8)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
+
+
+def _edges(v):
+    """Cell edges about sorted centres (midpoints; half a step beyond the ends)."""
+    if len(v) == 1:
+        return np.array([v[0] - 0.5, v[0] + 0.5])
+    mid = (v[1:] + v[:-1]) / 2
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
 def draw_convergence(fig, optimum):

@@ -59,7 +59,8 @@ def test_sketch_bspline_matches_profile(drive):
     sketch = feature.tooth_space_sketch(drive)
     import Part
     edges = sketch.Shape.Edges
-    assert sum("BSpline" in type(e.Curve).__name__ for e in edges) == 2
+    splines = sum(type(p).__name__ == "Flank" and p.curve.degree > 1 for p in result.pieces)
+    assert splines >= 2 and sum("BSpline" in type(e.Curve).__name__ for e in edges) == splines
     pts = result.profile[:: max(1, len(result.profile) // 60)]
     for x, y in pts:
         v = Part.Vertex(App.Vector(float(x), float(y), 0.0))

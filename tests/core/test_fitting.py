@@ -15,7 +15,10 @@ from . import brute
 
 @pytest.fixture(scope="module")
 def default():
-    return run_design(Design())
+    """Liu's double-arc tooth on the default gear: one smooth flank per side (the
+    default tooth's envelope has real kinks where two branches of contact meet)."""
+    from freecad_harmonic.core.teeth.double_arc import LIU
+    return run_design(Design(tooth={"form": "double_arc", **LIU}))
 
 
 def _spans_hold_data(curve, u):

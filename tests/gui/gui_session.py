@@ -107,13 +107,32 @@ def main():
         Gui.runCommand("HarmonicDrive_OmegaStudy")
         study = __main__.hd_study
         report["study_rows"] = study.table.rowCount()
-        report["study_verdicts"] = [study.table.item(i, study.table.columnCount() - 1).text()
+        report["study_verdicts"] = [study.table.item(i, study.table.columnCount() - 2).text()
                                     for i in range(study.table.rowCount())]
         study.export_csv(os.path.join(OUT, "study.csv"))
         study.export_png(os.path.join(OUT, "study.png"))
         report["study_window"] = grab(study, "study_window.png")
         study.close()
         step("omega study")
+
+        Gui.runCommand("HarmonicDrive_Optimize")
+        opt = __main__.hd_optimize
+        for key, check in opt.checks.items():
+            check.setChecked(key in ("omega_star", "tooth.c1"))
+        opt.generations.setValue(2)
+        report["drive_verdict"] = drive.Verdict
+        report["pairs_before"] = drive.TeethInContact
+        report["opt_ran"] = opt.run()
+        report["opt_message"] = opt.message.text()
+        report["opt_best_pairs"] = opt.best.best_row["figures"]["teeth_in_contact"] if opt.best else None
+        report["opt_window"] = grab(opt, "optimize_window.png")
+        report["opt_applied"] = opt.apply()
+        report["pairs_applied"] = drive.TeethInContact
+        doc.undo()
+        doc.recompute()
+        report["pairs_undo"] = drive.TeethInContact
+        opt.close()
+        step("optimiser")
 
         drive.ShowFlexspline = True
         drive.ShowWaveGenerator = True

@@ -52,7 +52,7 @@ def test_no_python_exception_and_a_clean_report_view(session):
 def test_every_command_is_there_and_runs(session):
     assert set(session["commands"]) == {"HarmonicDrive_Create", "HarmonicDrive_Edit",
                                         "HarmonicDrive_EnvelopePlot", "HarmonicDrive_OmegaStudy",
-                                        "HarmonicDrive_Animate", "HarmonicDrive_Export"}
+                                        "HarmonicDrive_Animate", "HarmonicDrive_Export", "HarmonicDrive_Optimize"}
     assert session["steps"][-1] == "exports"
 
 
@@ -70,13 +70,21 @@ def test_bad_value_is_shown_inline_and_never_applied(session):
 
 
 def test_omega_study_and_animation(session):
-    assert session["study_rows"] == 3 and all("window" in v for v in session["study_verdicts"])
+    assert session["study_rows"] == 3 and set(session["study_verdicts"]) <= {"good", "warnings", "fails"}
+    assert session["study_verdicts"][1] == session["drive_verdict"] == "good"  # omega* = 1 is the drive itself
     assert session["anim_angle"] == pytest.approx(10.0)
     for name in ("study.csv", "study.png", "export.step", "export.dxf", "export.svg", "export.csv"):
         assert os.path.getsize(os.path.join(session["_out"], name)) > 0
 
 
+def test_optimiser_applies_in_one_undo_step(session):
+    assert session["opt_ran"] is True, session["opt_message"]
+    assert session["opt_best_pairs"] >= session["pairs_before"]
+    assert session["opt_applied"] is True and session["pairs_applied"] == pytest.approx(session["opt_best_pairs"])
+    assert session["pairs_undo"] == pytest.approx(session["pairs_before"])
+
+
 @pytest.mark.parametrize("key", ["view_drive", "view_bodies", "view_animation", "panel", "panel_bad",
-                                 "envelope_window", "study_window"])
+                                 "envelope_window", "study_window", "opt_window"])
 def test_screenshots_show_something(session, key):
     assert non_background(session[key]) > 0.02, key
