@@ -60,17 +60,17 @@ def _runner(args):
     return Runner(workers=args.workers, scheduler=args.scheduler)
 
 
-def _key_values(items, option):
-    """KEY=VALUE items as a dict of numbers."""
+def _key_values(items, flag, prefix):
+    """``--flag KEY=VALUE`` items as a dict of numbers; errors name ``prefix.KEY``."""
     out = {}
     for item in items:
         key, sep, value = item.partition("=")
         if not sep:
-            raise DesignError(option, f"takes KEY=VALUE, got {item!r}")
+            raise DesignError(prefix, f"--{flag} takes KEY=VALUE, got {item!r}")
         try:
             out[key] = float(value)
         except ValueError:
-            raise DesignError(f"{option} {key}", f"{value!r} is not a number") from None
+            raise DesignError(f"{prefix}.{key}", f"{value!r} is not a number") from None
     return out
 
 
@@ -81,7 +81,7 @@ def limits_from_args(args, data):
     limits = data.pop("thresholds", {})
     if not isinstance(limits, dict):
         raise DesignError("thresholds", "must be an object like {\"depth_min\": 0.5}")
-    return thresholds({**limits, **_key_values(args.threshold, "threshold")})
+    return thresholds({**limits, **_key_values(args.threshold, "threshold", "thresholds")})
 
 
 class _Progress:
@@ -90,10 +90,9 @@ class _Progress:
     def __init__(self):
         self.live = sys.stderr.isatty()
 
-    def __call__(self, done, total=None):
+    def __call__(self, done, total):
         if self.live:
-            text = f"{done}/{total} designs" if total is not None else str(total)
-            print(f"\r{text}   ", end="", file=sys.stderr, flush=True)
+            print(f"\r{done}/{total} designs   ", end="", file=sys.stderr, flush=True)
 
     def message(self, fraction, text):
         if self.live:
@@ -125,14 +124,7 @@ def design_from_args(args, extra_keys=()):
         if tooth.get("form") not in (None, args.tooth_form):
             tooth = {}
         tooth["form"] = args.tooth_form
-    for item in args.tooth:
-        key, sep, value = item.partition("=")
-        if not sep:
-            raise DesignError("tooth", f"--tooth takes KEY=VALUE, got {item!r}")
-        try:
-            tooth[key] = float(value)
-        except ValueError:
-            raise DesignError("tooth." + key, f"{value!r} is not a number") from None
+    tooth.update(_key_values(args.tooth, "tooth", "tooth"))
     if args.tooth_points:
         tooth["form"] = "custom"
         tooth["file"] = args.tooth_points

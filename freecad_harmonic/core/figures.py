@@ -101,7 +101,6 @@ def meshing_figures(design, outline, phi, X, Y, boundary, space, parts, check):
         width = float(np.degrees(contact_width(angles, step)))
         positions = set(np.round((angles - phi[0]) / step).astype(int).tolist())
         flanks[name] = {"contact_range_deg": [lo, hi], "contact_width_deg": width,
-                        "contact_span_deg": hi - lo if angles.size else 0.0,
                         "contact_positions": len(positions),
                         "teeth_in_contact": 2 * design.z_flex * width / 360.0,
                         "working_rays": int(sel.sum())}

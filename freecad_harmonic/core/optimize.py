@@ -34,6 +34,7 @@ import numpy as np
 
 from . import study
 from . import verdict as verdicts
+from .design import OMEGA_WINDOW
 from .errors import DesignError
 from .runner import Cancelled, Runner
 
@@ -59,14 +60,12 @@ def default_bounds(design, key):
     """Bounds of a variable: omega* over the recommended window, the neutral offset
     from 0 to 3 m (and below r_F / 2), a tooth parameter v within
     v -+ max(|v| / 2, 0.25) in its own units, all inside the parameter's range."""
-    from .design import OMEGA_WINDOW
-
     spec = study._spec(design, key)
     if key == "omega_star":
         return OMEGA_WINDOW
     if key == "neutral_offset":
         return 0.0, min(3.0 * design.module, 0.49 * design.r_f)
-    value = design.tooth[key[6:]] if key.startswith("tooth.") else getattr(design, key)
+    value = study.value_of(design, key)
     half = max(abs(value) / 2, 0.25)
     lo, hi = value - half, value + half
     if spec.low is not None:
@@ -98,6 +97,8 @@ class Problem:
             spec = study._spec(self.design, key)
             if key in seen:
                 raise DesignError("variables", f"{key} is given twice")
+            if spec.kind is int:
+                raise DesignError(key, "integer parameters cannot be optimised (study them with sweep)")
             seen.add(key)
             if lo is None or hi is None:
                 dlo, dhi = default_bounds(self.design, key)
@@ -106,8 +107,6 @@ class Problem:
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
                 raise DesignError(key, f"bounds {lo:g}..{hi:g}: the lower bound must be below the upper")
             for v in (lo, hi):
-                if spec.kind is int:
-                    raise DesignError(key, "integer parameters cannot be optimised (study them with sweep)")
                 spec.check(v)  # inside the parameter's own range
             out.append((key, lo, hi))
         self.variables = out
@@ -127,8 +126,7 @@ class Problem:
 
     def start(self):
         """The base design's values, clipped into the bounds."""
-        d = self.design
-        vals = [d.tooth[k[6:]] if k.startswith("tooth.") else getattr(d, k) for k in self.keys]
+        vals = [study.value_of(self.design, k) for k in self.keys]
         return np.clip(vals, [b[0] for b in self.bounds], [b[1] for b in self.bounds])
 
     def design_dict(self, x):
@@ -140,15 +138,15 @@ class Problem:
     def violations(self, row):
         """Constraint violations of an accepted row, in multiples of m (0: kept)."""
         f, m = row["figures"], self.design.module
-        depth = self.depth * m if self.depth is not None else None
-        out = {"min_clearance": max(self.min_clearance - f["min_clearance"], 0.0) / m,
-               "tip_clearance": max(self.tip_clearance * m - f["tip_clearance_minor"], 0.0) / m}
-        if depth is not None:
-            out["depth"] = max(depth - f["meshing_depth"], 0.0) / m
-        else:  # the verdict's jumping threshold: depth_min h (h = tooth height, from the finding)
-            short = [x for x in row["findings"] if x["figure"] == "meshing_depth"]
-            out["depth"] = max((x["threshold"] - x["value"]) * 1e-3 / m for x in short) if short else 0.0
-        return out
+        # default: the verdict's jumping threshold, depth_min h (h the tooth height)
+        depth = self.depth * m if self.depth is not None else self.limits["depth_min"] * f["flexspline_tooth_height"]
+        return {"min_clearance": max(self.min_clearance - f["min_clearance"], 0.0) / m,
+                "tip_clearance": max(self.tip_clearance * m - f["tip_clearance_minor"], 0.0) / m,
+                "depth": max(depth - f["meshing_depth"], 0.0) / m}
+
+    def goal_value(self, row):
+        """The goal's figure of a row, or None for a refused design."""
+        return row["figures"][GOALS[self.goal][0]] if row["figures"] else None
 
     def objective(self, row):
         if row["figures"] is None:
@@ -156,8 +154,7 @@ class Problem:
         excess = sum(self.violations(row).values())
         if excess > 0:
             return PENALTY * (1 + excess)
-        figure, sign, *_ = GOALS[self.goal]
-        return -sign * row["figures"][figure]
+        return -GOALS[self.goal][1] * self.goal_value(row)
 
 
 @dataclass
@@ -173,8 +170,7 @@ class Optimum:
     status: str            # converged / generations done / cancelled
 
     def goal_value(self, row):
-        figure = GOALS[self.problem.goal][0]
-        return row["figures"][figure] if row["figures"] else None
+        return self.problem.goal_value(row)
 
 
 def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, maxiter=MAXITER, seed=SEED,
@@ -215,7 +211,7 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
 
     def generation(xk, convergence=None):
         best = min(seen.values(), key=lambda v: v[0])
-        history.append((state["evals"], best[0], _goal(problem, best[1])))
+        history.append((state["evals"], best[0], problem.goal_value(best[1])))
         if cancel and cancel():
             state["stopped"] = "cancelled"
             return True
@@ -253,10 +249,6 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
     candidates = [(x, j, row) for x, (j, row) in ranked[:CANDIDATES]]
     return Optimum(problem, problem.design_dict(best_x), best_row, start_row, candidates, history,
                    state["evals"], time.perf_counter() - clock, status)
-
-
-def _goal(problem, row):
-    return row["figures"][GOALS[problem.goal][0]] if row["figures"] else None
 
 
 def _simplex(x, bounds):

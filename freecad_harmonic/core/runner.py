@@ -12,7 +12,7 @@ forking a running Qt application is unsafe. Plain Python forks (fast start).
 import os
 import sys
 import time
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 
 from .errors import DesignError
 
@@ -116,8 +116,7 @@ class Runner:
         import concurrent.futures as cf
         import multiprocessing
 
-        hide = _no_main_file() if not _in_python() else _nothing()
-        with hide:
+        with nullcontext() if _in_python() else _no_main_file():
             if self._pool is None:
                 if _in_python():
                     ctx = multiprocessing.get_context("fork")
@@ -178,11 +177,6 @@ class Runner:
                     from None
             _ship_package(self._client)
         return self._client
-
-
-@contextmanager
-def _nothing():
-    yield
 
 
 def _ship_package(client):

@@ -27,16 +27,20 @@ from .teeth import FORMS
 DEFAULT_OMEGAS = (0.8, 1.0, 1.2)
 #: every how many points the shapes (envelope, final profile) are kept in a row
 SHAPE_EVERY = 4
-#: figures are kept to this many significant digits and shapes to 1e-9 mm: the last
-#: bits of a float differ between processes (numpy's vector loops start where the
-#: memory alignment lets them), and rounding far below the engine's 1e-5 m accuracy
-#: makes a study identical wherever it ran
+#: the last bits of a float differ between processes and even between two runs in one
+#: process (numpy's vector loops start where the memory alignment lets them), and a
+#: clearance of 0.1 um is the difference of two radii of 20 mm, so its noise is some
+#: 1e-14 mm: 4e-11 of its value. Figures are therefore rounded far below the engine's
+#: 1e-5 m accuracy, lengths to an absolute quantum of 1e-11 r_G (2e-10 mm at r_G = 20 mm),
+#: angles and tooth pairs to DIGITS significant digits, shapes to 1e-9 mm, so that a
+#: study is identical wherever it ran
 DIGITS = 10
+LENGTH_QUANTUM = 1e-11
 
 COLUMNS = [
     # key, header, unit, scale (mm -> um)
     ("meshing_depth", "depth", "um", 1e3),
-    ("contact_width_deg", "range", "deg", 1.0),
+    ("contact_width_deg", "width", "deg", 1.0),
     ("contact_positions", "curves", "", 1.0),
     ("teeth_in_contact", "pairs", "", 1.0),
     ("root_clearance_major", "c_root", "um", 1e3),
@@ -93,6 +97,11 @@ def span(start, stop, count):
     return np.linspace(float(start), float(stop), count).tolist()
 
 
+def value_of(design, key):
+    """The value of a study key in a :class:`Design` (``tooth.KEY`` from its tooth)."""
+    return design.tooth[key[6:]] if key.startswith("tooth.") else getattr(design, key)
+
+
 def vary(data, key, value):
     """The design dict ``data`` with ``key`` set to ``value`` (not yet validated)."""
     data = dict(data, tooth=dict(data["tooth"]))
@@ -106,16 +115,28 @@ def vary(data, key, value):
     return data
 
 
-def figures_row(result):
-    """The study's figures of an accepted result (mm, deg)."""
-    f = result.figures
-    positions = min(fl["contact_positions"] for fl in f["flanks"].values())
-    row = {key: _round(f[key]) for key, *_ in COLUMNS if key != "contact_positions"}
-    return {**row, "contact_positions": positions}
+def rounded(figures, r_g):
+    """The figures rounded (see DIGITS): lengths (mm) to the decimal place of the power
+    of ten at or below LENGTH_QUANTUM r_G, angles (``*_deg``) and tooth pairs to DIGITS
+    significant digits."""
+    places = -math.floor(math.log10(LENGTH_QUANTUM * r_g))
+
+    def one(key, v):
+        if not isinstance(v, float):
+            return v
+        if key.endswith("_deg") or key == "teeth_in_contact":
+            return float(f"{v:.{DIGITS}g}")
+        return round(v, places)
+
+    return {k: one(k, v) for k, v in figures.items()}
 
 
-def _round(x):
-    return float(f"{x:.{DIGITS}g}")
+def figures_row(figures):
+    """The study's columns of a design's (rounded) figures (mm, deg), and the tooth
+    height h that the jumping thresholds scale with."""
+    positions = min(fl["contact_positions"] for fl in figures["flanks"].values())
+    return {**{key: figures[key] for key, *_ in COLUMNS if key != "contact_positions"},
+            "contact_positions": positions, "flexspline_tooth_height": figures["flexspline_tooth_height"]}
 
 
 def evaluate(task):
@@ -134,9 +155,9 @@ def evaluate(task):
     except DesignError as exc:
         v = verdicts.refused(exc)
         return {"figures": None, **_verdict(v), "reason": str(exc)}
-    figures = {k: (_round(v) if isinstance(v, float) else v) for k, v in result.figures.items()}
+    figures = rounded(result.figures, design.r_g)
     v = verdicts.assess(design, figures, limits)
-    row = {"figures": figures_row(result), **_verdict(v), "reason": None}
+    row = {"figures": figures_row(figures), **_verdict(v), "reason": None}
     if shapes:
         row["envelope"] = np.round(result.envelope_points()[::SHAPE_EVERY], 9).tolist()
         row["profile"] = np.round(result.profile[::SHAPE_EVERY], 9).tolist()
@@ -222,11 +243,6 @@ def run(design, param, values, param2=None, values2=None, limits=None, runner=No
         if own:
             runner.close()
     return Study(base, param, values, rows, param2, values2, limits)
-
-
-def sweep(design, omegas=DEFAULT_OMEGAS, progress=None, runner=None):
-    """The omega* study (one parameter: omega_star)."""
-    return run(design, "omega_star", omegas, runner=runner or Runner(workers=1), progress=progress)
 
 
 def table(study):

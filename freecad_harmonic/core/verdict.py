@@ -75,28 +75,24 @@ def assess(design, figures, limits=None):
     m, h, z = design.module, figures["flexspline_tooth_height"], design.z_flex
     out = []
 
-    def below(name, severity, figure, value, limit, unit, scale, what):
-        if value < limit:
-            out.append(Finding(name, severity, figure, value / scale, limit / scale, unit, "value < threshold",
-                               f"{what}: {figure} {value / scale:.4g} {unit} < {limit / scale:.4g} {unit}"))
+    def held(name, severity, figure, value, limit, unit, scale, what, sign="<"):
+        """A finding when ``value sign limit`` (sign "<" or ">")."""
+        if value < limit if sign == "<" else value > limit:
+            out.append(Finding(name, severity, figure, value / scale, limit / scale, unit, f"value {sign} threshold",
+                               f"{what}: {figure} {value / scale:.4g} {unit} {sign} {limit / scale:.4g} {unit}"))
 
-    def above(name, severity, figure, value, limit, unit, scale, what):
-        if value > limit:
-            out.append(Finding(name, severity, figure, value / scale, limit / scale, unit, "value > threshold",
-                               f"{what}: {figure} {value / scale:.4g} {unit} > {limit / scale:.4g} {unit}"))
-
-    below("interference", "fail", "min_clearance", figures["min_clearance"], t["min_clearance"] * m, "um", 1e-3,
-          "interference")
-    below("jumping_risk", "warning", "meshing_depth", figures["meshing_depth"], t["depth_min"] * h, "um", 1e-3,
-          f"jumping risk (meshing depth below {t['depth_min']:g} h, h = {h * 1e3:.4g} um)")
-    above("jumping_risk", "warning", "max_meshing_out_gap", figures["max_meshing_out_gap"], t["gap_max"] * h,
-          "um", 1e-3, f"jumping risk (meshing-out gap above {t['gap_max']:g} h, h = {h * 1e3:.4g} um)")
-    below("tip_interference_risk", "warning", "tip_clearance_minor", figures["tip_clearance_minor"],
-          t["tip_clearance_min"] * m, "um", 1e-3, f"tip-interference risk at the minor axis "
-          f"(below {t['tip_clearance_min']:g} m)")
-    below("small_contact_zone", "warning", "teeth_in_contact", figures["teeth_in_contact"],
-          t["contact_share_min"] * z, "pairs", 1.0, f"small contact zone (fewer than {t['contact_share_min']:g} Z_F "
-          "tooth pairs)")
+    held("interference", "fail", "min_clearance", figures["min_clearance"], t["min_clearance"] * m, "um", 1e-3,
+         "interference")
+    held("jumping_risk", "warning", "meshing_depth", figures["meshing_depth"], t["depth_min"] * h, "um", 1e-3,
+         f"jumping risk (meshing depth below {t['depth_min']:g} h, h = {h * 1e3:.4g} um)")
+    held("jumping_risk", "warning", "max_meshing_out_gap", figures["max_meshing_out_gap"], t["gap_max"] * h,
+         "um", 1e-3, f"jumping risk (meshing-out gap above {t['gap_max']:g} h, h = {h * 1e3:.4g} um)", ">")
+    held("tip_interference_risk", "warning", "tip_clearance_minor", figures["tip_clearance_minor"],
+         t["tip_clearance_min"] * m, "um", 1e-3, f"tip-interference risk at the minor axis "
+         f"(below {t['tip_clearance_min']:g} m)")
+    held("small_contact_zone", "warning", "teeth_in_contact", figures["teeth_in_contact"],
+         t["contact_share_min"] * z, "pairs", 1.0, f"small contact zone (fewer than {t['contact_share_min']:g} Z_F "
+         "tooth pairs)")
     return Verdict(overall(out), out)
 
 

@@ -45,6 +45,15 @@ class _Command:
         Gui.doCommand(statement)
 
 
+class _DialogCommand(_Command):
+    """A command that opens a window of :mod:`.dialogs` on the selected drive:
+    ``statement`` is the macro line that makes and shows it."""
+    statement = ""
+
+    def Activated(self):
+        self.run_dialog(self.statement)
+
+
 class CreateHarmonicDrive(_Command):
     menu = "Harmonic drive"
     tip = "Create a parametric harmonic drive: m = 0.2 mm, Z_F = 200, Z_R = 202, omega* = 1, double-arc tooth"
@@ -76,43 +85,35 @@ class EditHarmonicDrive(_Command):
         Gui.doCommand("Gui.ActiveDocument.setEdit(drive.Name, 0)")
 
 
-class EnvelopePlot(_Command):
+class EnvelopePlot(_DialogCommand):
     icon = "HarmonicDriveEnvelope.svg"
     menu = "Envelope plot"
     tip = "The family of tooth positions, the envelope, the contact points and the fit deviation"
-
-    def Activated(self):
-        self.run_dialog("hd_window = hd_dialogs.EnvelopeWindow(drive); hd_window.show()")
+    statement = "hd_window = hd_dialogs.EnvelopeWindow(drive); hd_window.show()"
 
 
-class OmegaStudy(_Command):
+class OmegaStudy(_DialogCommand):
     icon = "HarmonicDriveStudy.svg"
     menu = "Design study"
     tip = "Compare the design at several values of a parameter (omega* by default), with verdicts"
-
-    def Activated(self):
-        self.run_dialog("hd_study = hd_dialogs.OmegaStudyDialog(drive); hd_study.show(); hd_study.run()")
+    statement = "hd_study = hd_dialogs.OmegaStudyDialog(drive); hd_study.show(); hd_study.run()"
 
 
-class OptimizeTooth(_Command):
+class OptimizeTooth(_DialogCommand):
     icon = "HarmonicDriveStudy.svg"
     menu = "Optimise the tooth"
     tip = "Find the tooth parameters that best meet a goal (most tooth pairs in contact, ...) under constraints"
-
-    def Activated(self):
-        self.run_dialog("hd_optimize = hd_dialogs.OptimizeDialog(drive); hd_optimize.show()")
+    statement = "hd_optimize = hd_dialogs.OptimizeDialog(drive); hd_optimize.show()"
 
 
-class AnimateMeshing(_Command):
+class AnimateMeshing(_DialogCommand):
     icon = "HarmonicDriveAnimate.svg"
     menu = "Animate meshing"
     tip = "Turn the wave generator: the deformed flexspline meshes with the fixed circular spline"
+    statement = "hd_animation = hd_dialogs.MeshingAnimation(drive); hd_animation.show()"
 
     def IsActive(self):
         return selected_drive() is not None and Gui.ActiveDocument is not None
-
-    def Activated(self):
-        self.run_dialog("hd_animation = hd_dialogs.MeshingAnimation(drive); hd_animation.show()")
 
 
 class ExportDrive(_Command):

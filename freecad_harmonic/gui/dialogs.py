@@ -69,6 +69,33 @@ class _Work:
         self.dialog.close()
 
 
+def _on_pool(dialog, title, job, cancelled_text):
+    """``job(runner, work)`` on a pool of processes with a progress dialog: its result,
+    or None with the reason (bad input, cancelled) in ``dialog.message``."""
+    from ..core import DesignError
+    from ..core.runner import Cancelled, Runner
+    work = _Work(dialog, title)
+    try:
+        with Runner() as runner:
+            return job(runner, work)
+    except DesignError as exc:
+        dialog.message.setText(str(exc))
+    except Cancelled:
+        dialog.message.setText(cancelled_text)
+    finally:
+        work.close()
+    return None
+
+
+def _design(obj):
+    """(the drive's Design, None) or (None, the one-line reason it is not valid)."""
+    from ..core import Design, DesignError
+    try:
+        return Design.from_dict(obj.Proxy.design_dict(obj)), None
+    except DesignError as exc:
+        return None, str(exc)
+
+
 class OmegaStudyDialog(QtGui.QDialog):
     """A study of any parameter of the drive (omega* by default): the figures, the
     verdict and its findings of every design, the study's picture; CSV and PNG export.
@@ -83,7 +110,7 @@ class OmegaStudyDialog(QtGui.QDialog):
         row = QtGui.QHBoxLayout()
         row.addWidget(QtGui.QLabel("Parameter:"))
         self.param = QtGui.QComboBox()
-        base = self._base()
+        base, _ = _design(obj)
         self.param.addItems(study.keys(base) if base is not None else ["omega_star"])
         self.param.setCurrentIndex(max(self.param.findText("omega_star"), 0))
         row.addWidget(self.param)
@@ -108,15 +135,6 @@ class OmegaStudyDialog(QtGui.QDialog):
         layout.addWidget(self.plot)
         self.result = None
 
-    def _base(self):
-        from ..core import Design, DesignError
-        try:
-            return Design.from_dict(self.obj.Proxy.design_dict(self.obj))
-        except DesignError as exc:
-            if hasattr(self, "message"):
-                self.message.setText(str(exc))
-            return None
-
     def _values(self):
         text = self.values.text().strip()
         if text.count(":") == 2:
@@ -125,29 +143,22 @@ class OmegaStudyDialog(QtGui.QDialog):
         return [float(v) for v in text.replace(",", " ").split()]
 
     def run(self):
-        from ..core import DesignError
-        from ..core.runner import Cancelled, Runner
         try:
             values = self._values()
         except ValueError:
             self.message.setText("values: numbers separated by spaces, or START:STOP:COUNT, e.g. 0.8:1.2:50")
             return False
-        base = self._base()
+        base, error = _design(self.obj)
         if base is None:
+            self.message.setText(error)
             return False
-        work = _Work(self, f"Study of {self.param.currentText()}")
-        try:
-            with Runner() as runner:
-                self.result = study.run(base, self.param.currentText(), values, runner=runner,
-                                        progress=work.step, cancel=work.cancelled)
-        except DesignError as exc:
-            self.message.setText(str(exc))
+        param = self.param.currentText()
+        result = _on_pool(self, f"Study of {param}", lambda runner, work: study.run(
+            base, param, values, runner=runner, progress=work.step, cancel=work.cancelled),
+            "cancelled: nothing changed")
+        if result is None:
             return False
-        except Cancelled:
-            self.message.setText("cancelled: nothing changed")
-            return False
-        finally:
-            work.close()
+        self.result = result
         self.message.setText("")
         self._fill()
         return True
@@ -204,7 +215,7 @@ class OptimizeDialog(QtGui.QDialog):
         self.setWindowTitle(f"Optimise the tooth: {obj.Label}")
         self.resize(900, 720)
         layout = QtGui.QVBoxLayout(self)
-        self.base = OmegaStudyDialog._base(self)
+        self.base, error = _design(obj)
         keys = study.keys(self.base) if self.base is not None else []
         chosen = optimize.default_variables(self.base) if self.base is not None else []
         box = QtGui.QGroupBox("Variables (bounds: the default window of each)")
@@ -242,7 +253,7 @@ class OptimizeDialog(QtGui.QDialog):
         buttons.addWidget(self.run_button)
         buttons.addWidget(self.apply_button)
         layout.addLayout(buttons)
-        self.message = QtGui.QLabel("")
+        self.message = QtGui.QLabel(error or "")
         self.message.setWordWrap(True)
         layout.addWidget(self.message)
         self.plot = PlotWidget(size=(8, 4.2))
@@ -265,24 +276,15 @@ class OptimizeDialog(QtGui.QDialog):
                                 tip_clearance=self.tip.value(), depth=self.depth.value() or None)
 
     def run(self):
-        from ..core import DesignError, optimize
-        from ..core.runner import Cancelled, Runner
+        from ..core import optimize
         if self.base is None:
             return False
-        work = _Work(self, "Optimising")
-        try:
-            problem = self.problem()
-            with Runner() as runner:
-                self.best = optimize.optimize(problem, runner, work.message, work.cancelled,
-                                              maxiter=self.generations.value())
-        except DesignError as exc:
-            self.message.setText(str(exc))
+        best = _on_pool(self, "Optimising", lambda runner, work: optimize.optimize(
+            self.problem(), runner, work.message, work.cancelled, maxiter=self.generations.value()),
+            "cancelled before a design was evaluated")
+        if best is None:
             return False
-        except Cancelled:
-            self.message.setText("cancelled before a design was evaluated")
-            return False
-        finally:
-            work.close()
+        self.best, problem = best, best.problem
         ok = optimize.feasible(self.best)
         goal = optimize.GOALS[problem.goal]
         start, end = self.best.goal_value(self.best.start_row), self.best.goal_value(self.best.best_row)

@@ -97,10 +97,6 @@ def write_optimize_outputs(optimum, out_dir):
         "constraints": {"min_clearance_mm": p.min_clearance, "tip_clearance_m": p.tip_clearance,
                         "depth_m": p.depth if p.depth is not None else "thresholds.depth_min x tooth height"},
         "thresholds": p.limits, "status": optimum.status, "evaluations": optimum.evaluations,
-        "seconds": optimum.seconds, "start": _slim(optimum.start_row), "best": _slim(optimum.best_row),
+        "seconds": optimum.seconds, "start": optimum.start_row, "best": optimum.best_row,
         "history": [{"evaluations": e, "objective": j, "goal": g} for e, j, g in optimum.history]})
     return out_dir
-
-
-def _slim(row):
-    return {k: v for k, v in row.items() if k not in ("envelope", "profile")}
