@@ -160,13 +160,18 @@ def cmd_envelope(args):
     print(f"checked: min clearance {f['min_clearance'] * 1e3:.3f} um at any wave-generator angle "
           f"(phi = {f['min_clearance_phi_deg']:.2f} deg); flank within {f['fit_max_deviation'] * 1e3:.3f} um "
           f"of its target (band +-{design.fit_tol / 2 * 1e3:.3g} um)")
+    for row in f.get("sections", []):
+        print(f"  section {row['index']}: z = {row['z']:.3f} mm, omega* = {row['omega_star']:.4f}, "
+              f"min clearance {row['min_clearance'] * 1e3:.3f} um, meshing depth {row['meshing_depth'] * 1e3:.1f} um, "
+              f"{row['teeth_in_contact']:.2f} tooth pairs, relief {row['relief'] * 1e3:.3f} um"
+              + (" (generating)" if row["generating"] else ""))
     verdict = result.verdict(limits)
     print(f"verdict: {verdict.overall}" + ("" if verdict.findings else
                                            " (no finding against the thresholds, see report.json)"))
     for finding in verdict.findings:
         print(f"  {finding.severity}: {finding.text}")
     print(f"engine time {result.timings['total'] * 1e3:.0f} ms; outputs in {staging.out}: "
-          + ", ".join(sorted(os.path.basename(p) for p in paths.values())) + ", envelope.png, fit_deviation.png")
+          + ", ".join(sorted(os.path.basename(p) for p in paths.values())) + ", envelope.png, fit_deviation.png" + (", sections.png" if result.section_curves else ""))
     return 0
 
 

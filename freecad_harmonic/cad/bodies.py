@@ -7,6 +7,8 @@ is a rigid copy of it, placed by the same kinematics as the envelope
 (:mod:`freecad_harmonic.core.flexspline`). Its rim runs down to ``rim`` below the
 lowest point of the tooth outline, along the deformed neutral curve.
 """
+import math
+
 import numpy as np
 import FreeCAD as App
 import Part
@@ -15,7 +17,8 @@ from ..core import fitting
 from ..core.errors import DesignError
 from ..core.teeth.geometry import vertex_normals
 from ..core.flexspline import neutral_offset_curve, place_points, tooth_poses
-from .shapes import bspline, ring_face
+from . import shapes
+from .shapes import bspline
 
 #: fit tolerance of the flexspline tooth outline, in multiples of m (0.1 um at m = 0.2)
 TOOTH_FIT = 5e-4
@@ -48,14 +51,15 @@ def tooth_curve(outline, trim, r_m, module):
     return curve._replace(poles=curve.poles - [0.0, r_m])
 
 
-def _closed_curve(points):
+def _points_curve(points):
+    """Part.BSplineCurve interpolating the points (n, 2) in order (open)."""
     spline = Part.BSplineCurve()
-    spline.interpolate([App.Vector(float(x), float(y), 0) for x, y in points], PeriodicFlag=True)
-    return Part.Wire(spline.toShape())
+    spline.interpolate([App.Vector(float(x), float(y), 0) for x, y in points])
+    return spline
 
 
-def _extrude(face, width):
-    return face.extrude(App.Vector(0, 0, width))
+def _vec(p):
+    return App.Vector(float(p[0]), float(p[1]), 0.0)
 
 
 def default_rim(design):
@@ -68,33 +72,71 @@ def default_bearing(design):
     return 0.05 * design.module * design.z_flex
 
 
-def flexspline(design, wg, outline, curve, width, rim=0.0, progress=0.0, deformed=True):
-    """Solid flexspline tooth ring on its rim."""
+#: rim points per tooth pitch of the interpolated inner curve
+RIM_POINTS = 4
+
+
+def flexspline_sectors(design, wg, outline, curve, rim=0.0, progress=0.0, deformed=True, inner=None):
+    """Cross-section of the flexspline tooth ring as sectors for shapes.sector_prism.
+
+    Tooth k (fitted outline ``curve``, placed by the envelope's kinematics) is one
+    exact B-spline with the halves of the straight root lines to its neighbours; the
+    sector boundaries run from the middle of each root line down to the rim curve at
+    half a pitch past the tooth, where ``rim`` (mm) below the lowest outline point the
+    rim follows the deformed neutral layer (or at ``inner`` mm from the neutral
+    layer, negative inside, when given)."""
     rim = rim or default_rim(design)
+    z = design.z_flex
     placed = tooth_poses(design, wg, progress, deformed)
     px, py = place_points(curve.poles, placed)
-    edges = []
-    for k in range(design.z_flex):
-        edges.append(bspline(curve._replace(poles=np.column_stack([px[k], py[k]]))).toShape())
-        nxt = (k + 1) % design.z_flex  # the end poles are the curve's end points
-        edges.append(Part.LineSegment(App.Vector(px[k, -1], py[k, -1], 0),
-                                      App.Vector(px[nxt, 0], py[nxt, 0], 0)).toShape())
-    outer = Part.Wire(edges)
-    inner = _closed_curve(neutral_offset_curve(wg, outline[:, 1].min() - rim, progress, deformed))
-    return _extrude(ring_face(outer, inner), width)
+    teeth = [bspline(curve._replace(poles=np.column_stack([px[k], py[k]]))) for k in range(z)]
+    mids = [(teeth[k].EndPoint + teeth[(k + 1) % z].StartPoint) * 0.5 for k in range(z)]
+    offset = outline[:, 1].min() - rim if inner is None else inner
+    rim_x, rim_y = [], []
+    for f in np.linspace(-0.5, 0.5, RIM_POINTS + 1):  # from half a pitch before each tooth to half after
+        x, y = place_points(np.array([[0.0, offset]]), tooth_poses(design, wg, progress, deformed,
+                                                                    2 * np.pi * f / z))
+        rim_x.append(x[:, 0])
+        rim_y.append(y[:, 0])
+    rim_x, rim_y = np.array(rim_x).T, np.array(rim_y).T  # (Z_F, RIM_POINTS + 1)
+    sectors = []
+    for run in shapes.chunks(z):
+        outer = []
+        for k in run:
+            outer.append(shapes.joined([Part.LineSegment(mids[k - 1], teeth[k].StartPoint), teeth[k],
+                                        Part.LineSegment(teeth[k].EndPoint, mids[k])]))
+        pts = [np.column_stack([rim_x[k], rim_y[k]]) for k in run]
+        pts = np.vstack([pts[0]] + [p[1:] for p in pts[1:]])
+        sectors.append((outer, [_points_curve(pts)], (mids[run[0] - 1], mids[run[-1]])))
+    return sectors
+
+
+def flexspline(design, wg, outline, curve, width, rim=0.0, progress=0.0, deformed=True):
+    """Solid flexspline tooth ring on its rim (one solid, one face per tooth)."""
+    sectors = flexspline_sectors(design, wg, outline, curve, rim, progress, deformed)
+    return shapes.sector_prism([s[:2] for s in sectors], width)
+
+
+def _ring_sectors(points, inner_radius, count=4):
+    """A closed smooth curve (points in order round the axis) over a circle of
+    ``inner_radius`` as ``count`` sectors: interpolated pieces of the curve and circle
+    arcs between the same polar angles."""
+    n = len(points)
+    bounds = [round(i * n / count) for i in range(count + 1)]
+    out = []
+    for i in range(count):
+        pts = points[np.arange(bounds[i], bounds[i + 1] + 1) % n]
+        out.append(([_points_curve(pts)], [shapes.arc_through(pts[0], pts[len(pts) // 2], pts[-1], inner_radius)]))
+    return out
 
 
 def wave_generator(design, wg, outline, width, rim=0.0, bearing=0.0, progress=0.0):
-    """Compound of the bearing envelope and the elliptical cam (bore 0.4 r_m)."""
+    """The wave generator as one solid: the elliptical cam (bore 0.4 r_m) with its
+    flexible bearing pressed on, out to the flexspline's inner surface."""
     rim = rim or default_rim(design)
-    bearing = bearing or default_bearing(design)
     race = outline[:, 1].min() - rim
-    outer = _closed_curve(neutral_offset_curve(wg, race, progress))
-    cam = _closed_curve(neutral_offset_curve(wg, race - bearing, progress))
-    bore = Part.Wire(Part.makeCircle(0.4 * design.r_m))
-    bearing_ring = _extrude(ring_face(outer, cam), width)
-    cam_body = _extrude(ring_face(cam, bore), width)
-    return Part.Compound([bearing_ring, cam_body])  # (Part.makeCompound exits FreeCAD 1.0 here)
+    outer = neutral_offset_curve(wg, race, progress, samples=240)
+    return shapes.sector_prism(_ring_sectors(outer, 0.4 * design.r_m), width)
 
 
 def _section(solid):

@@ -35,73 +35,251 @@ def geometries(pieces):
     return [arc(p.radius, p.theta0, p.theta1) if isinstance(p, Arc) else bspline(p.curve) for p in pieces]
 
 
-#: knot spans of a flank per face of the solid (see :func:`solid_edges`)
-MAX_SPANS = 4
+#: tooth spaces (or teeth) per sector of a prism's end faces, see :func:`sector_prism`:
+#: one. The shape check of a planar face intersects its boundary edges pairwise, span by
+#: span: measured on the default flexspline (teeth of 64 spans), 1 tooth a sector builds
+#: in 2.8 s and checks in 0.6 s, 2 teeth a sector 30 s and 28 s.
+SECTOR = 1
 
 
-def solid_edges(pieces, max_spans=MAX_SPANS):
-    """Edges of one tooth space for the solid: each flank split at its knots into
-    pieces of at most ``max_spans`` spans (the same curve, exactly).
-
-    OCC integrates the volume of an extruded B-spline face with a fixed 18-point rule
-    per face, whatever its number of spans. Measured on the default design (24 spans a
-    flank): Shape.Volume is off by 1.6 % with one face a flank, 0.16 % with 8 spans a
-    face, 0.0023 % with 4, 0.00004 % with 2 (at twice the build time).
-    """
-    out = []
-    for piece, geo in zip(pieces, geometries(pieces)):
-        if isinstance(geo, Part.BSplineCurve):
-            knots = geo.getKnots()
-            segs = []
-            for i in range(0, len(knots) - 1, max_spans):
-                seg = geo.copy()
-                seg.segment(knots[i], knots[min(i + max_spans, len(knots) - 1)])
-                segs.append(seg.toShape())
-            out += segs[::-1] if piece.reverse else segs  # in the tooth space's polar order
+def joined(curves):
+    """One B-spline curve through consecutive curves (exact: arcs become rational
+    B-splines, knots of multiplicity = degree at the junctions), whatever the
+    parameter direction of each. The chain starts at the end of the first curve
+    that is not shared with the second."""
+    splines = []
+    for c in curves:
+        if isinstance(c, Part.BSplineCurve):
+            splines.append(c.copy())
         else:
-            out.append(geo.toShape())
+            splines.append(c.toBSpline(c.FirstParameter, c.LastParameter))
+    if len(splines) > 1:
+        a, b = splines[0], splines[1]
+        if min((a.StartPoint - b.StartPoint).Length, (a.StartPoint - b.EndPoint).Length) < \
+                min((a.EndPoint - b.StartPoint).Length, (a.EndPoint - b.EndPoint).Length):
+            a.reverse()
+    out = splines[0]
+    for c in splines[1:]:
+        if (c.StartPoint - out.EndPoint).Length > (c.EndPoint - out.EndPoint).Length:
+            c.reverse()
+        if not out.join(c):
+            raise RuntimeError("B-spline join failed")
     return out
 
 
-def toothed_wire(pieces, z_circular):
-    """Closed wire of the Z_R tooth spaces, patterned about Z."""
-    base = solid_edges(pieces)
-    edges = []
-    for k in range(z_circular):
-        rot = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), -360.0 * k / z_circular))
-        for e in base:
-            c = e.copy()
-            c.Placement = rot.multiply(c.Placement)
-            edges.append(c)
-    return Part.Wire(edges)  # already in order: tooth space after tooth space
+def tooth_space_curve(pieces):
+    """The tooth space (tip arc, flanks, tip arc) as one exact B-spline, polar order."""
+    return joined(geometries(pieces))
+
+
+def _rotated(curve, degrees):
+    c = curve.copy()
+    c.rotate(App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), degrees)))
+    return c
+
+
+def _line(a, b):
+    return Part.LineSegment(a, b).toShape()
+
+
+def sector_prism(sectors, width):
+    """Solid prism of height ``width`` along +Z over a ring-like section given as
+    sectors. Each sector is (outer, inner): two chains of Part curves running the same
+    way round, the first points of both (and the last points) joined by a straight
+    line shared with the neighbouring sector.
+
+    Why sectors: one end face bounded by a wire of thousands of edges makes STEP
+    readers and shape checks quadratic (measured on the default circular spline: the
+    two end faces alone took 7 s of an 18 s STEP read). End faces of a few edges each,
+    sewn into one shell, read in a fraction of that.
+    """
+    vec = App.Vector(0, 0, width)
+    faces = []
+    flip = None
+    for outer, inner in sectors:
+        oe = [c.toShape() for c in outer]
+        ie = [c.toShape() for c in inner]
+        a0, a1 = _chain_ends(oe)
+        b0, b1 = _chain_ends(ie)
+        wire = Part.Wire(oe + [_line(a1, b1)] + ie[::-1] + [_line(b0, a0)])
+        if flip is None:  # the sectors run the same way round: one test serves all
+            flip = not _counter_clockwise(wire)
+        if flip:  # a plane's face inside a clockwise wire is its outside
+            wire.reverse()
+        cap = Part.Face(Part.Plane(), wire)
+        faces += [cap, cap.translated(vec)]
+        faces += [e.extrude(vec) for e in oe + ie]
+    # sewing a compound is faster than Part.Shell (which checks every face first)
+    # and shares the edges of neighbouring faces
+    shell = Part.Compound(faces)
+    shell.sewShape()
+    if shell.ShapeType != "Shell":
+        raise RuntimeError(f"the {len(faces)} faces of the prism did not sew into one shell")
+    solid = Part.Solid(shell)
+    bottom = next(f for f in solid.Faces if isinstance(f.Surface, Part.Plane) and f.BoundBox.ZMax < 1e-9)
+    if bottom.normalAt(0, 0).z > 0:  # inside out
+        solid = Part.Solid(shell.reversed())
+    return solid
+
+
+def sector_stack(levels, heights):
+    """Solid through sections of the same structure at several heights: ``levels[j]``
+    is a list of sectors as for :func:`sector_prism` (same number of sectors and of
+    curves in each), drawn in the XY plane and lifted to z = heights[j]; consecutive
+    levels are joined by ruled faces, curve by curve (the section varies linearly
+    between levels), the first and last levels are closed by their sector faces."""
+    def lifted(curves, z):
+        out = []
+        for c in curves:
+            e = c.toShape()
+            e.translate(App.Vector(0, 0, z))
+            out.append(e)
+        return out
+
+    faces = []
+    flip = None
+    for j, (level, z) in enumerate(zip(levels, heights)):
+        for outer, inner in level:
+            oe, ie = lifted(outer, z), lifted(inner, z)
+            if j in (0, len(levels) - 1):
+                a0, a1 = _chain_ends(oe)
+                b0, b1 = _chain_ends(ie)
+                wire = Part.Wire(oe + [_line(a1, b1)] + ie[::-1] + [_line(b0, a0)])
+                if flip is None:
+                    flip = not _counter_clockwise(wire)
+                if flip:
+                    wire.reverse()
+                faces.append(Part.Face(Part.Plane(App.Vector(0, 0, z), App.Vector(0, 0, 1)), wire))
+        if j:
+            for (o0, i0), (o1, i1) in zip(levels[j - 1], level):
+                for c0, c1 in zip(lifted(o0 + i0, heights[j - 1]), lifted(o1 + i1, z)):
+                    faces.append(Part.makeRuledSurface(c0, c1))
+    shell = Part.Compound(faces)
+    shell.sewShape()
+    if shell.ShapeType != "Shell":
+        raise RuntimeError(f"the {len(faces)} faces of the stack did not sew into one shell")
+    solid = Part.Solid(shell)
+    bottom = next(f for f in solid.Faces if isinstance(f.Surface, Part.Plane)
+                  and abs(f.BoundBox.ZMax - heights[0]) < 1e-9)
+    if (bottom.normalAt(0, 0).z > 0) == (heights[-1] > heights[0]):  # inside out
+        solid = Part.Solid(shell.reversed())
+    return solid
 
 
 def _counter_clockwise(wire):
-    """True when the closed wire runs counter-clockwise about +Z (shoelace of its
-    vertices in order, or of 64 points along a wire of one or two edges)."""
-    pts = [v.Point for v in wire.OrderedVertexes]
-    if len(pts) < 3:
-        pts = wire.discretize(Number=64)
+    """True when the closed wire runs counter-clockwise about +Z (shoelace)."""
+    pts = wire.discretize(Number=max(64, 8 * len(wire.Edges)))
     return sum(a.x * b.y - b.x * a.y for a, b in zip(pts, pts[1:] + pts[:1])) > 0
 
 
-def ring_face(outer, inner):
-    """Planar face between two nested closed wires, normal +Z, whatever their sense.
+def _chain_ends(edges):
+    """First and last points of a chain of consecutive edges."""
+    if len(edges) == 1:
+        return edges[0].Vertexes[0].Point, edges[0].Vertexes[-1].Point
+    first, second = edges[0], edges[1]
+    ends = [v.Point for v in second.Vertexes]
+    p0 = first.Vertexes[0].Point
+    p1 = first.Vertexes[-1].Point
+    start = p0 if min((p0 - q).Length for q in ends) > min((p1 - q).Length for q in ends) else p1
+    last, before = edges[-1], edges[-2]
+    ends = [v.Point for v in before.Vertexes]
+    q0, q1 = last.Vertexes[0].Point, last.Vertexes[-1].Point
+    end = q0 if min((q0 - q).Length for q in ends) > min((q1 - q).Length for q in ends) else q1
+    return start, end
 
-    The boundary goes straight onto the plane, outer wire counter-clockwise and the
-    hole clockwise (reversed copies where needed): instant and exact, where a face
-    maker or a boolean cut takes seconds on a 2800-edge bore.
-    """
-    outer, inner = outer.copy(), inner.copy()
-    if not _counter_clockwise(outer):
-        outer.reverse()
-    if _counter_clockwise(inner):
-        inner.reverse()
-    return Part.Face(Part.Plane(), [outer, inner])
+
+def chunks(count, size=SECTOR):
+    """range(count) cut into consecutive runs of at most ``size`` (near-equal)."""
+    n = max(1, -(-count // size))
+    bounds = [round(i * count / n) for i in range(n + 1)]
+    return [range(bounds[i], bounds[i + 1]) for i in range(n)]
 
 
 def circular_spline(pieces, z_circular, outer_diameter, face_width):
-    """Solid circular spline: ring of outer_diameter minus the toothed bore, extruded."""
-    outer = Part.Wire(Part.makeCircle(outer_diameter / 2))
-    face = ring_face(outer, toothed_wire(pieces, z_circular))
-    return face.extrude(App.Vector(0, 0, face_width))
+    """Solid circular spline: the ring of ``outer_diameter`` minus the toothed bore,
+    extruded over ``face_width``. Each tooth space is one exact B-spline face; the end
+    faces are cut into sectors of SECTOR tooth spaces (:func:`sector_prism`).
+    Tooth space k is tooth space 0 turned clockwise by k 2 pi / Z_R."""
+    base = tooth_space_curve(pieces)
+    sectors = []
+    for run in chunks(z_circular):
+        inner = [_rotated(base, -360.0 * k / z_circular) for k in run]
+        mid = _rotated(base, -360.0 * (run[0] + run[-1]) / 2 / z_circular).value(
+            (base.FirstParameter + base.LastParameter) / 2)
+        a, b = inner[0].StartPoint, inner[-1].EndPoint
+        sectors.append(([arc_through(a, mid, b, outer_diameter / 2)], inner))
+    return sector_prism(sectors, face_width)
+
+
+def arc_through(a, mid, b, radius):
+    """Arc of the circle ``radius`` about the axis from the polar angle of a, through
+    that of mid, to that of b (points as vectors or pairs)."""
+    def on(p):
+        p = App.Vector(float(p[0]), float(p[1]), 0.0)
+        return p * (radius / p.Length)
+    return Part.Arc(on(a), on(mid), on(b))
+
+
+def section_area(shape, z=0.0, order=16):
+    """Area (mm^2) of a prism's cross-section at height z: Green's theorem
+    A = 1/2 sum over the end faces' boundaries of the integral of (x dy - y dx),
+    Gauss-Legendre with ``order`` points on every knot span of every edge.
+
+    OCC's own Shape.Volume integrates each face with a fixed number of points, so a
+    face of many spans (a whole tooth space) comes out off by up to a few 1e-4; this
+    rule is exact to rounding on the rational cubic B-splines the solids are made of
+    (it is checked against a dense polygon in the tests)."""
+    import numpy as np
+
+    xg, wg = np.polynomial.legendre.leggauss(order)
+    total = 0.0
+    for face in shape.Faces:
+        if not isinstance(face.Surface, Part.Plane) or abs(face.BoundBox.ZMax - z) > 1e-9 \
+                or abs(face.BoundBox.ZMin - z) > 1e-9:
+            continue
+        loops = sorted((abs(_loop_green(w, xg, wg)) for w in face.Wires), reverse=True)
+        total += loops[0] - sum(loops[1:])  # the outer boundary encloses the holes
+    return total / 2
+
+
+def _loop_green(wire, xg, wg):
+    """Integral of (x dy - y dx) once round a closed wire, each edge taken in the
+    direction that continues the chain (orientation flags are not trusted)."""
+    edges = wire.OrderedEdges
+    first = edges[0]
+    u0, u1 = first.ParameterRange
+    nxt = [v.Point for v in edges[1].Vertexes] if len(edges) > 1 else []
+    start = first.valueAt(u1) if nxt and min((first.valueAt(u1) - q).Length for q in nxt) > \
+        min((first.valueAt(u0) - q).Length for q in nxt) else first.valueAt(u0)
+    here, total = start, 0.0
+    for edge in edges:
+        u0, u1 = edge.ParameterRange
+        forward = (edge.valueAt(u0) - here).Length <= (edge.valueAt(u1) - here).Length
+        part = _edge_green(edge, xg, wg)
+        total += part if forward else -part
+        here = edge.valueAt(u1 if forward else u0)
+    return total
+
+
+def _edge_green(edge, xg, wg):
+    """Integral of (x dy - y dx) along the edge in its parameter direction,
+    Gauss-Legendre on every knot span."""
+    u0, u1 = edge.ParameterRange
+    curve = edge.Curve
+    breaks = [u0, u1]
+    if hasattr(curve, "getKnots"):
+        breaks = sorted({u0, u1, *[k for k in curve.getKnots() if u0 < k < u1]})
+    out = 0.0
+    for a, b in zip(breaks, breaks[1:]):
+        h = (b - a) / 2
+        for x, w in zip(xg, wg):
+            u = a + h * (x + 1)
+            p = edge.valueAt(u)
+            d = edge.derivative1At(u)
+            out += w * h * (p.x * d.y - p.y * d.x)
+    return out
+
+
+def prism_volume(shape, width):
+    """Volume (mm^3) of a prism along Z from its section: section_area x width."""
+    return section_area(shape, shape.BoundBox.ZMin) * width

@@ -28,6 +28,9 @@ FIT_TOLERANCE = (1e-4, 0.05)
 WAVES = 2
 #: the largest w0 / r_m accepted (Z_F = 20 at omega* = 2 is 0.2)
 MAX_STRAIN = 0.25
+#: the default length of a cup or hat body: L = BODY_LENGTH d (d = m Z_F; common cups and
+#: hats have L from 0.7 d to 1 d)
+BODY_LENGTH = 0.8
 #: the largest neutral offset e, in multiples of m
 MAX_OFFSET = 5.0
 #: memory budget of the sampled family: positions x rays, each about 40 bytes in the
@@ -62,6 +65,21 @@ PARAMS = [
     Param("poly_degree", 7, "1", "degree of the polynomial fit", kind=int, low=1, high=20),
     Param("extraction", "polar", "", "envelope extraction (cartesian: the classic max-Y per X, for comparison)",
           kind=str, choices=("polar", "cartesian")),
+    Param("face_width", 10.0, "mm", "face width b of the teeth (axial length of the tooth ring)", low=0.0,
+          low_open=True, high=5000.0),
+    Param("flexspline_body", "ring", "", "flexspline body: ring (tooth ring on its rim, deformed the same along "
+          "the face width), cup or hat (wall closed by a diaphragm: the deformation grows along the face width, "
+          "coning)", kind=str, choices=("ring", "cup", "hat")),
+    Param("body_length", 0.0, "mm", "cup or hat: axial length L from the diaphragm to the open end "
+          "(0: 0.8 d, d = m Z_F)", low=0.0, high=50000.0),
+    Param("sections", 1, "1", "sections across the face width at which the mesh is computed (cup or hat: "
+          "3 or more show the coning: rear, middle, front)", kind=int, low=1, high=41),
+    Param("relief", "sections", "", "cup or hat: longitudinal modification of the flexspline tooth when coning "
+          "makes a section interfere (sections: each section thinned just enough to clear, linear between them; "
+          "linear: thinned by c |z - z_g| / b; none: refuse)", kind=str, choices=("sections", "linear", "none")),
+    Param("generating_section", -1, "1", "the section whose envelope cuts the circular spline (0 = rear, "
+          "sections - 1 = front; -1: the first that no other section penetrates, found by the engine)",
+          kind=int, low=-1, high=40),
 ]
 
 
@@ -131,6 +149,14 @@ class Design(_Fields):
             raise DesignError("neutral_offset", f"{self.neutral_offset:g} mm: allowed 0 <= e <= {MAX_OFFSET:g} m "
                               f"and e < r_F / 2, here e <= {limit:.4g} mm (the neutral layer lies in the rim "
                               "under the tooth: e = rim half-thickness + dedendum, 1 to 3 m in practice)")
+        if self.flexspline_body != "ring":
+            length = self.length
+            if length <= self.face_width:
+                raise DesignError("body_length", f"L = {length:.4g} mm: a {self.flexspline_body} needs "
+                                  f"L > face_width = {self.face_width:g} mm (the teeth sit at its open end)")
+        if self.generating_section >= self.sections:
+            raise DesignError("generating_section", f"{self.generating_section}: allowed -1 (automatic) or "
+                              f"0 <= generating_section <= sections - 1 = {self.sections - 1}")
         cells = self.steps * (self.rays + 1)
         if cells > MAX_CELLS:
             raise DesignError("steps", f"steps x rays = {self.steps} x {self.rays + 1} = {cells:.3g} samples need "
@@ -171,6 +197,11 @@ class Design(_Fields):
     def r_m(self):
         """Undeformed neutral-layer radius r_m = r_F - e (mm)."""
         return self.r_f - self.neutral_offset
+
+    @property
+    def length(self):
+        """L (mm): body_length, or BODY_LENGTH d for 0."""
+        return self.body_length or BODY_LENGTH * self.module * self.z_flex
 
     @property
     def w0(self):

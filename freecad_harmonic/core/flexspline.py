@@ -16,13 +16,15 @@ import numpy as np
 Placed = namedtuple("Placed", "rho theta psi")
 
 
-def tooth_poses(design, wg, progress=0.0, deformed=True):
-    """Poses (arrays of length Z_F) of every flexspline tooth."""
+def tooth_poses(design, wg, progress=0.0, deformed=True, shift=0.0):
+    """Poses (arrays of length Z_F) of every flexspline tooth; with ``shift`` (rad)
+    the poses of frames that far past each tooth on the neutral layer (shift = pi / Z_F:
+    half-way to the next tooth)."""
     k = np.arange(design.z_flex)
     if not deformed:
-        theta = 2 * np.pi * k / design.z_flex
+        theta = 2 * np.pi * k / design.z_flex + shift
         return Placed(np.full(len(k), design.r_m), theta, theta)
-    phi = 2 * np.pi * k / design.z_flex - progress
+    phi = 2 * np.pi * k / design.z_flex + shift - progress
     j = np.floor((phi + np.pi / 2) / np.pi)
     local = phi - j * np.pi
     pose = wg.pose(local)

@@ -11,13 +11,14 @@ What the engine cannot vouch for it refuses with one :class:`DesignError`: a des
 that does not mesh (no meshing depth, no contact on a flank), or final curves that
 the check finds penetrated or out of their band.
 """
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import envelope, fitting, profile, verify
+from . import coning, envelope, fitting, profile, verify
 from . import verdict as verdicts
 from .envelope import Boundary
 from .errors import Refusal
@@ -46,6 +47,8 @@ class Result:
     profile: np.ndarray   # final tooth space points, polar order
     figures: dict
     timings: dict = field(default_factory=dict)
+    #: cup or hat with sections: per section (theta, clearance) arrays (rad, mm)
+    section_curves: list = None
 
     def envelope_points(self):
         b = self.boundary
@@ -159,7 +162,30 @@ def run_design(design, progress=None):
 
     ``progress(fraction, stage)``, when given, is called after each stage. Raises
     DesignError (one line, naming what to change) for what it cannot vouch for.
+
+    A cup or hat with several sections (:mod:`.coning`): the generating section's
+    run, with figures["sections"] (one row per section against its profile),
+    figures["generating_section"] and figures["min_clearance"] the smallest over all
+    sections and each row's relief (mm, see coning); Result.design stays the design asked for.
     """
+    if design.sections == 1 and design.generating_section <= 0:
+        return _run_section(design, progress)
+    start = time.perf_counter()
+    g, result, rows = coning.analyse(design, lambda d: _run_section(d, progress))
+    curves = [row.pop("curve") for row in rows]
+    figures = dict(result.figures)
+    worst = min(rows, key=lambda r: r["min_clearance"])
+    figures.update(sections=rows, generating_section=g, min_clearance=worst["min_clearance"],
+                   min_clearance_phi_deg=worst["min_clearance_phi_deg"],
+                   min_clearance_theta_deg=worst["min_clearance_theta_deg"],
+                   min_clearance_section=worst["index"])
+    timings = dict(result.timings, sections=time.perf_counter() - start)
+    timings["total"] = timings["sections"]
+    return dataclasses.replace(result, design=design, figures=figures, timings=timings, section_curves=curves)
+
+
+def _run_section(design, progress=None):
+    """The engine on one section (the design's own omega*)."""
     timings = {}
     stages = ("outline", "family", "envelope", "tooth_space", "fit", "check", "figures")
     clock = [time.perf_counter()]

@@ -72,9 +72,51 @@ def _save(draw, path, size, *args):
 
 
 def envelope_figures(result, folder):
-    """envelope.png and fit_deviation.png of one result in ``folder``."""
+    """envelope.png and fit_deviation.png of one result in ``folder``, and
+    sections.png when the result has sections (a cup or hat)."""
     envelope_figure(result, os.path.join(folder, "envelope.png"))
     deviation_figure(result, os.path.join(folder, "fit_deviation.png"))
+    if result.section_curves:
+        sections_figure(result, os.path.join(folder, "sections.png"))
+
+
+def sections_figure(result, path):
+    return _save(draw_sections, path, (13, 4.8), result)
+
+
+def draw_sections(fig, result):
+    """Left: each section's clearance to the one circular-spline profile across the
+    tooth space (the smallest over every wave-generator angle). Right: per section
+    the tooth pairs in contact and the longitudinal relief."""
+    f = result.figures
+    rows = f["sections"]
+    ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1]})
+    cmap = colormaps["viridis"]
+    for row, (theta, gap) in zip(rows, result.section_curves):
+        colour = cmap(row["index"] / max(1, len(rows) - 1))
+        label = (f"z = {row['z']:.2f} mm, omega* = {row['omega_star']:.3f}"
+                 + (" (generating)" if row["generating"] else ""))
+        ax0.plot(np.degrees(theta), gap * 1e3, color=colour, lw=2.2 if row["generating"] else 1.2, label=label)
+    ax0.axhline(0, color="k", lw=0.8)
+    top = max(5.0, 3e3 * max(r["min_clearance"] for r in rows))  # the working flanks, not the tip lands
+    ax0.set_ylim(min(-0.5, min(r["min_clearance"] for r in rows) * 1.2e3), top)
+    ax0.set_xlabel("polar angle across the tooth space (deg)")
+    ax0.set_ylabel("clearance to the profile (um)")
+    ax0.set_title(f"{result.design.flexspline_body} flexspline, {len(rows)} sections: clearance at any "
+                  "wave-generator angle")
+    ax0.legend(fontsize=7, loc="upper right")
+    ax0.grid(alpha=0.3)
+    z = [r["z"] for r in rows]
+    ax1.plot(z, [r["teeth_in_contact"] for r in rows], "o-", color="tab:blue", label="tooth pairs in contact")
+    ax1.set_xlabel("z from the diaphragm (mm)")
+    ax1.set_ylabel("tooth pairs in contact", color="tab:blue")
+    ax2 = ax1.twinx()
+    ax2.plot(z, [r["relief"] * 1e3 for r in rows], "s--", color="tab:red", label="relief")
+    ax2.set_ylabel("tooth relief delta (um)", color="tab:red")
+    ax1.set_title(f"longitudinal relief ({result.design.relief} law), largest "
+                  f"{max(r['relief'] for r in rows) * 1e3:.3g} um")
+    ax1.grid(alpha=0.3)
+    fig.tight_layout()
 
 
 def envelope_figure(result, path):
