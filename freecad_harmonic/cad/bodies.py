@@ -1,5 +1,5 @@
-"""Optional bodies of the drive: the flexspline and the wave generator, and the 3D
-interference check between the deformed flexspline and the circular spline.
+"""Optional bodies of the drive: the ring flexspline and the wave generator (the cup
+and hat are in :mod:`.flexbody`, the interference check in :mod:`.interference`).
 
 The flexspline tooth outline is fitted once with a B-spline (within 5e-4 m inside the
 outline) and every tooth
@@ -7,7 +7,6 @@ is a rigid copy of it, placed by the same kinematics as the envelope
 (:mod:`freecad_harmonic.core.flexspline`). Its rim runs down to ``rim`` below the
 lowest point of the tooth outline, along the deformed neutral curve.
 """
-import math
 
 import numpy as np
 import FreeCAD as App
@@ -22,10 +21,6 @@ from .shapes import bspline
 
 #: fit tolerance of the flexspline tooth outline, in multiples of m (0.1 um at m = 0.2)
 TOOTH_FIT = 5e-4
-#: common() volumes below this count as no interference (mm^3): the tooth outline's
-#: B-spline may sit up to 0.1 um off, which over a contact line of the face width
-#: gives at most about 1e-6 mm^3
-INTERFERENCE_TOLERANCE = 1e-4
 
 
 def tooth_curve(outline, trim, r_m, module):
@@ -137,34 +132,3 @@ def wave_generator(design, wg, outline, width, rim=0.0, bearing=0.0, progress=0.
     race = outline[:, 1].min() - rim
     outer = neutral_offset_curve(wg, race, progress, samples=240)
     return shapes.sector_prism(_ring_sectors(outer, 0.4 * design.r_m), width)
-
-
-def _section(solid):
-    """The bottom face (z = 0, normal -Z) of a body extruded along +Z."""
-    return [f for f in solid.Faces if abs(f.normalAt(0, 0).z + 1) < 1e-9 and abs(f.BoundBox.ZMax) < 1e-9][0]
-
-
-def interference_volume(circular_spline, design, wg, outline, curve, face_width, progress=0.0):
-    """Volume (mm^3) common to the circular spline and the deformed flexspline's teeth
-    at wave-generator progress ``progress`` (rad): 0 when they clear.
-
-    Both bodies are prisms along the axis over the same face width, so the common
-    solid is the common of their cross-sections times the face width. Only teeth
-    whose outline reaches above the circular spline's smallest radius can touch it;
-    each of those, closed across its root, is intersected with the circular spline's
-    cross-section (OCC's common of the two whole 800-face solids takes minutes when
-    flanks touch within a micrometre, as conjugate flanks do).
-    """
-    section = _section(circular_spline)
-    r_min = min(v.Point.Length for v in section.Vertexes)
-    placed = tooth_poses(design, wg, progress, True)
-    ox, oy = place_points(outline, placed)
-    px, py = place_points(curve.poles, placed)
-    area = 0.0
-    for k in np.flatnonzero(np.hypot(ox, oy).max(axis=1) > r_min):
-        edge = bspline(curve._replace(poles=np.column_stack([px[k], py[k]]))).toShape()
-        a, b = edge.Vertexes[0].Point, edge.Vertexes[-1].Point
-        tooth = Part.Face(Part.Wire([edge, Part.LineSegment(b, a).toShape()]))
-        common = section.common(tooth)
-        area += 0.0 if common.isNull() else common.Area
-    return area * face_width

@@ -22,10 +22,12 @@ from ..core.design import PARAMS
 from ..core.kinematics import wave_generator
 from ..core.teeth import FORMS
 from .. import NEW_DRIVE_HOOKS
-from . import bodies, shapes
+from . import bodies, flexbody, interference, shapes
 
 GROUP = {"module": "Gear", "z_flex": "Gear", "z_circular": "Gear", "omega_star": "Gear",
-         "wave_generator": "Gear", "neutral_offset": "Gear"}
+         "wave_generator": "Gear", "neutral_offset": "Gear", "face_width": "Body",
+         "body_type": "Flexspline body", "body_length": "Flexspline body", "sections": "Coning",
+         "generating_section": "Coning", "relief": "Coning"}
 FORM_NAMES = {"double_arc": "DoubleArc", "tri_arc": "TriArc", "involute": "Involute", "s_tooth": "STooth",
               "custom": "Custom"}
 OUTPUTS = [
@@ -39,6 +41,16 @@ OUTPUTS = [
     ("MeshingOutGap", "App::PropertyLength", "max_meshing_out_gap", "largest gap during meshing-out"),
     ("FitDeviation", "App::PropertyLength", "fit_max_deviation", "largest deviation of the fitted flank"),
 ]
+#: CAD-only dimensions of the cup and hat bodies (flexbody.PROPORTIONS; 0 = the proportion)
+BODY_DIMENSIONS = [("WallThickness", "App::PropertyLength", "wall_thickness", "cup or hat wall thickness t"),
+                   ("DiaphragmThickness", "App::PropertyLength", "diaphragm_thickness",
+                    "diaphragm (cup) or flange (hat) thickness"),
+                   ("HubDiameter", "App::PropertyLength", "hub_diameter", "cup: hub outer diameter"),
+                   ("HubLength", "App::PropertyLength", "hub_length", "cup: hub boss length outside the diaphragm"),
+                   ("BoreDiameter", "App::PropertyLength", "bore_diameter", "cup: hub bore diameter"),
+                   ("FlangeDiameter", "App::PropertyLength", "flange_diameter", "hat: flange outer diameter"),
+                   ("BoltDiameter", "App::PropertyLength", "bolt_diameter", "bolt hole diameter"),
+                   ("Bolts", "App::PropertyInteger", "bolts", "bolt holes on the bolt circle")]
 
 
 def camel(key):
@@ -106,7 +118,6 @@ class HarmonicDrive:
                  ("CustomSketch", "App::PropertyLink", "Tooth",
                   "sketch of the flexspline tooth (its XY = the tooth frame: origin on the neutral "
                   "layer, +Y along the tooth axis); used instead of CustomPoints when set"),
-                 ("FaceWidth", "App::PropertyLength", "Body", "face width of the circular spline"),
                  ("OuterDiameter", "App::PropertyLength", "Body", "outer diameter of the circular spline"),
                  ("ToothSpaceSketch", "App::PropertyString", "Body",
                   "name of the sketch of one tooth space (follows this feature)"),
@@ -128,12 +139,25 @@ class HarmonicDrive:
                  ("BearingThickness", "App::PropertyLength", "Bodies",
                   "radial thickness of the wave generator bearing (0: 0.05 d_F)"),
                  ("FlexsplineBody", "App::PropertyString", "Bodies", "name of the flexspline body"),
+                 ("CheckInterference", "App::PropertyBool", "Interference",
+                  "on recompute, intersect the flexspline teeth with the circular-spline solid at three "
+                  "wave-generator angles (WaveGeneratorAngle, + half a pitch, + 45 deg)"),
+                 ("InterferenceVolume", "App::PropertyFloat", "Interference",
+                  "largest volume (mm^3) shared by the flexspline teeth and the circular spline at the checked angles"),
+                 ("InterferenceAt", "App::PropertyString", "Interference",
+                  "where and at which wave-generator angle the largest shared volume lies, or 'none'"),
+                 ("CircularSplineVolume", "App::PropertyFloat", "Results",
+                  "circular-spline volume (mm^3): section area by Gauss-Legendre on every knot span x face "
+                  "width (OCC's Shape.Volume integrates a face of many spans with a fixed rule)"),
+                 ("FlexsplineVolume", "App::PropertyFloat", "Results",
+                  "flexspline volume (mm^3), ring body: the same exact rule; cup or hat: OCC's"),
                  ("WaveGeneratorBody", "App::PropertyString", "Bodies", "name of the wave generator body")]
         for name, ftype, group, doc in extra:
             if name not in have:
                 obj.addProperty(ftype, name, group, doc)
-        if "FaceWidth" not in have:
-            obj.FaceWidth = 10.0
+        for name, ftype, key, doc in BODY_DIMENSIONS:
+            if name not in have:
+                obj.addProperty(ftype, name, "Flexspline body", f"{doc} (0: the proportion in the README)")
         if "FlexsplineDeformed" not in have:
             obj.FlexsplineDeformed = True
         if "OuterDiameter" not in have:
@@ -144,7 +168,9 @@ class HarmonicDrive:
             if name not in have:
                 obj.addProperty(ftype, name, "Results", doc)
         for name in [o[0] for o in OUTPUTS] + ["Status", "Verdict", "Findings", "TeethInContact",
-                                                 "ToothSpaceSketch", "FlexsplineBody", "WaveGeneratorBody"]:
+                                                 "ToothSpaceSketch", "FlexsplineBody", "WaveGeneratorBody",
+                                                 "InterferenceVolume", "InterferenceAt", "CircularSplineVolume",
+                                                 "FlexsplineVolume"]:
             obj.setEditorMode(name, 1)
             _output(obj, name)
         self._show_form_properties(obj)
@@ -207,17 +233,27 @@ class HarmonicDrive:
         wg = wave_generator(d)
         width = value(obj, "FaceWidth")
         progress = self.progress(obj, d)
+        rim = value(obj, "RimThickness")
         if obj.ShowFlexspline:
-            key = (id(result), progress, obj.FlexsplineDeformed, value(obj, "RimThickness"), width)
+            dims = body_dimensions(obj)
+            key = (id(result), progress, obj.FlexsplineDeformed, rim, width, dims)
             if getattr(self, "_fs_key", None) != key:
-                shape = bodies.flexspline(d, wg, result.outline, self.tooth_curve(result), width,
-                                          value(obj, "RimThickness"), progress, obj.FlexsplineDeformed)
+                if d.body_type == "ring":
+                    shape = bodies.flexspline(d, wg, result.outline, self.tooth_curve(result), width, rim,
+                                              progress, obj.FlexsplineDeformed)
+                    obj.FlexsplineVolume = shapes.prism_volume(shape, width)
+                else:
+                    dims = flexbody.dimensions(d, **dims._asdict())
+                    shape = flexbody.flexspline_body(d, result, result.figures.get("sections"),
+                                                     lambda o: self.curve_of(result, o), rim, progress,
+                                                     obj.FlexsplineDeformed, dims)
+                    obj.FlexsplineVolume = shape.Volume
                 set_body(obj, "FlexsplineBody", "Flexspline", shape)
                 self._fs_key = key
         if obj.ShowWaveGenerator:
-            key = (id(result), progress, value(obj, "RimThickness"), value(obj, "BearingThickness"), width)
+            key = (id(result), progress, rim, value(obj, "BearingThickness"), width)
             if getattr(self, "_wg_key", None) != key:
-                shape = bodies.wave_generator(d, wg, result.outline, width, value(obj, "RimThickness"),
+                shape = bodies.wave_generator(d, wg, result.outline, width, rim,
                                               value(obj, "BearingThickness"), progress)
                 set_body(obj, "WaveGeneratorBody", "WaveGenerator", shape)
                 self._wg_key = key
@@ -233,25 +269,46 @@ class HarmonicDrive:
 
     def tooth_curve(self, result):
         """B-spline of the flexspline tooth (cached with the engine result)."""
-        cached = getattr(self, "_tooth", None)
-        if cached is None or cached[0] is not result:
-            d = result.design
-            self._tooth = (result, bodies.tooth_curve(result.outline, 0.02 * d.module, d.r_m, d.module))
-        return self._tooth[1]
+        return self.curve_of(result, result.outline)
 
-    def interference(self, obj, angle_deg=None):
-        """Volume (mm^3) the deformed flexspline shares with the circular spline with the
-        wave generator's major axis at ``angle_deg`` (default: WaveGeneratorAngle)."""
+    def curve_of(self, result, outline):
+        """B-spline of a tooth outline (the design's, or a relieved one), cached per
+        engine result."""
+        cache = getattr(self, "_curves", None)
+        if cache is None or cache[0] is not result:
+            cache = self._curves = (result, {})
+        key = outline.tobytes()
+        if key not in cache[1]:
+            d = result.design
+            cache[1][key] = bodies.tooth_curve(outline, 0.02 * d.module, d.r_m, d.module)
+        return cache[1][key]
+
+    def interference(self, obj, angles_deg=None):
+        """Interference of the flexspline teeth (deformed; coned and relieved for a cup
+        or hat) with the circular-spline solid, at each wave-generator angle (deg;
+        default the three of CheckInterference): a list of interference.Interference."""
         result = self.result(obj)
         d = result.design
-        if angle_deg is None:
-            progress = self.progress(obj, d)
-        else:
-            progress = math.radians(angle_deg) * d.z_circular / d.z_flex
+        if angles_deg is None:
+            a = value(obj, "WaveGeneratorAngle")
+            angles_deg = [a, a + 180.0 / d.z_circular, a + 45.0]
         local = obj.Shape.copy()
         local.Placement = App.Placement()
-        return bodies.interference_volume(local, d, wave_generator(d), result.outline,
-                                          self.tooth_curve(result), value(obj, "FaceWidth"), progress)
+        win = interference.windows(local, 0.005 * d.module)
+        return [interference.check(local, d, result, result.figures.get("sections"),
+                                   lambda o: self.curve_of(result, o), a, win) for a in angles_deg]
+
+    def _check_interference(self, obj):
+        found = self.interference(obj)
+        worst = max(found, key=lambda f: f.volume)
+        obj.InterferenceVolume = worst.volume
+        d = self.result(obj).design
+        if worst.volume < interference.tolerance(d):
+            obj.InterferenceAt = "none (at " + ", ".join(f"{f.angle_deg:g}" for f in found) + " deg)"
+        else:
+            x, y, z = worst.where
+            obj.InterferenceAt = (f"{worst.volume:.4g} mm^3 at wave-generator angle {worst.angle_deg:g} deg, "
+                                  f"near x = {x:.3f}, y = {y:.3f}, z = {z:.3f} mm (drive frame)")
 
     def result(self, obj):
         """The engine result for the object's current design (cached on the design)."""
@@ -275,9 +332,12 @@ class HarmonicDrive:
         outer = value(obj, "OuterDiameter") or 2 * (d.r_g + max(8 * d.module, 0.1 * d.r_g))
         update_sketch(obj, result)
         solid = shapes.circular_spline(result.pieces, d.z_circular, outer, value(obj, "FaceWidth"))
+        obj.CircularSplineVolume = shapes.prism_volume(solid, value(obj, "FaceWidth"))
         solid.Placement = obj.Placement
         obj.Shape = solid
         self._bodies(obj, result)
+        if obj.CheckInterference:
+            self._check_interference(obj)
         f = result.figures
         for name, _, key, _ in OUTPUTS:
             setattr(obj, name, float(f[key]))
@@ -324,6 +384,11 @@ def sketch_points(sketch, spacing=2e-3):
             pts = pts[::-1]
         out.extend(pts[1:])
     return [[p.x, p.y] for p in out]
+
+
+def body_dimensions(obj):
+    """The cup and hat dimensions of the feature (flexbody keys; 0 = the proportion)."""
+    return flexbody.Dims(**{key: value(obj, name) for name, _, key, _ in BODY_DIMENSIONS})
 
 
 def body(obj, prop):
@@ -376,7 +441,7 @@ def update_sketch(obj, result):
 
 def properties_from_design(data, cad=None):
     """FreeCAD property values for a design dict (the inverse of HarmonicDrive.design_dict);
-    ``cad`` holds the CAD-only keys (face_width, outer_diameter)."""
+    ``cad`` holds the CAD-only keys (outer_diameter and the cup and hat dimensions)."""
     cad = cad or {}
     props = {}
     tooth = data.get("tooth", {})
@@ -390,9 +455,9 @@ def properties_from_design(data, cad=None):
             props[name] = data[path[0]]
     if form == "custom" and "file" in tooth:
         props["CustomPoints"] = tooth["file"]
-    for key in ("face_width", "outer_diameter"):
+    for key in ("outer_diameter",) + tuple(flexbody.PROPORTIONS):
         if key in cad:
-            props[camel(key)] = float(cad[key])
+            props[camel(key)] = int(cad[key]) if key == "bolts" else float(cad[key])
     return props
 
 

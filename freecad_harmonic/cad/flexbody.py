@@ -3,22 +3,19 @@
 Axes: the drive's axis is +Z, the tooth ring spans z = 0 .. b (the circular spline's
 face width); the body reaches back to the diaphragm at z = b - L, L the body length
 (design.length). zeta = z - (b - L) is the axial distance from the diaphragm's
-mid-plane, the z of :mod:`freecad_harmonic.core.coning`.
+inner face, the z of :mod:`freecad_harmonic.core.coning`.
 
-- tube: the thin wall, bore radius r_i (the tooth ring's rim below the lowest tooth
-  point) and outer radius r_i + t, from the diaphragm's back face to the open end;
-  round up to zeta = 0, then deformed by w(zeta) = w0 zeta / L_ref (ruled: linear in
-  zeta as the thin-shell law);
-- tooth ring: the teeth from zeta = L - b to L on a rim inside the tube's wall (its
-  inner surface at r_i + t / 2, so no two faces coincide), through the engine's
-  sections: each with its own deformation and its own longitudinal relief;
-- cup: a diaphragm of thickness t_d closing the tube up to a hub of diameter D_h
-  and axial length h_h outside the cup, a bore D_b and a bolt circle;
+- wall: bore radius r_i (the tooth ring's rim below the lowest tooth point) and
+  outer radius r_i + t, round up to zeta = 0 (the diaphragm's inner face), deformed
+  by w(zeta) = w0 zeta / L_ref above (ruled faces: linear in zeta as the law);
+- tooth ring: the teeth from zeta = L - b to L through the engine's sections (ruled
+  between them), each with its own deformation and its own longitudinal relief;
+  without sections, its two ends on the coning law;
+- cup: a diaphragm zeta = -t_d .. 0 closing the wall, with a hub of diameter D_h and
+  axial length h_h outside the cup, a bore D_b and a bolt circle;
 - hat: the diaphragm turned outward into a flange of diameter D_f with a bolt circle.
 
 Dimensions come from PROPORTIONS (fractions of d = m Z_F unless said) when given 0.
-Booleans: tube, ring and diaphragm are fused (overlapping, never coincident
-lateral faces), then the bolt holes cut.
 """
 from collections import namedtuple
 
@@ -27,18 +24,17 @@ import FreeCAD as App
 import Part
 
 from ..core import coning
-from ..core.flexspline import neutral_offset_curve
 from ..core.kinematics import wave_generator
 from . import bodies, shapes
 
 #: default proportions (README, "Flexspline bodies"): fractions of the flexspline
 #: pitch diameter d = m Z_F, counts as numbers
 PROPORTIONS = {
-    "wall": 0.008,            # t: wall thickness (the rim under the teeth is 0.01 d)
-    "diaphragm": 0.02,        # t_d: diaphragm or flange thickness
+    "wall_thickness": 0.008,  # t (the rim under the teeth is 0.01 d)
+    "diaphragm_thickness": 0.02,  # t_d: diaphragm (cup) or flange (hat)
     "hub_diameter": 0.4,      # D_h (cup)
     "hub_length": 0.08,       # h_h: hub boss outside the diaphragm (cup)
-    "bore": 0.2,              # D_b: hub bore (cup)
+    "bore_diameter": 0.2,     # D_b: hub bore (cup)
     "flange_diameter": 1.4,   # D_f (hat)
     "bolt_diameter": 0.025,   # bolt holes
     "bolts": 8,               # holes on the bolt circle (cup: mid-hub, hat: mid-flange)
@@ -71,83 +67,127 @@ def _wg(design, omega):
     return wave_generator(coning.section_design(design, omega))
 
 
-def tube_levels(design, inner, outer, deformed, progress, count=8, samples=384):
-    """Levels (sectors, zeta) of the tube: round at its back face and at zeta = 0,
-    deformed at the open end. ``inner`` and ``outer`` are offsets (mm) from the neutral
-    layer."""
-    length = design.length
-    back = -dimensions(design).diaphragm / 2
-
-    def sectors(omega, deform):
-        wg = _wg(design, omega)
-        pts_in = neutral_offset_curve(wg, inner, progress, deform, samples)
-        pts_out = neutral_offset_curve(wg, outer, progress, deform, samples)
-        bounds = [round(i * samples / count) for i in range(count + 1)]
-        out = []
-        for i in range(count):
-            idx = np.arange(bounds[i], bounds[i + 1] + 1) % samples
-            out.append(([bodies._points_curve(pts_out[idx])], [bodies._points_curve(pts_in[idx])]))
-        return out
-
-    round_ = sectors(design.omega_star, False)
-    front = float(coning.omega_at(design, length)) if design.flexspline_body in coning.CONED else design.omega_star
-    return [round_, round_, sectors(front, deformed)], [back, 0.0, length]
+def _arcs(radius, count, z, shift=0.5):
+    """``count`` consecutive arcs of the circle ``radius`` at height z, clockwise from
+    +Y like the teeth (arc k from polar angle 2 pi (k - 1 + shift) / count to
+    2 pi (k + shift) / count, the engine's theta)."""
+    out = []
+    for k in range(count):
+        t0, t1 = (2 * np.pi * (k - 1 + shift) / count, 2 * np.pi * (k + shift) / count)
+        pts = [App.Vector(radius * np.sin(t), radius * np.cos(t), z) for t in (t0, (t0 + t1) / 2, t1)]
+        out.append(Part.Arc(*pts).toShape())
+    return out
 
 
-def tooth_ring(design, result, rows, tooth_curve, inner, deformed, progress, rim=0.0):
-    """The tooth ring solid through its levels (zeta from the diaphragm)."""
-    levels, heights = [], []
-    for zeta, omega, delta in _levels(design, result, rows):
-        outline = coning.thinned(result.outline, delta)
-        curve = tooth_curve(outline)
-        wg = _wg(design, omega)
-        secs = bodies.flexspline_sectors(design, wg, outline, curve, rim, progress, deformed, inner=inner)
-        levels.append([s[:2] for s in secs])
-        heights.append(zeta)
-    if len(levels) == 1:
-        return shapes.sector_prism(levels[0], design.face_width), heights[0]
-    return shapes.sector_stack(levels, heights), heights[0]
+def _lift(curves, z):
+    out = []
+    for c in curves:
+        e = c.toShape() if not isinstance(c, Part.Shape) else c.copy()
+        e.translate(App.Vector(0, 0, z))
+        out.append(e)
+    return out
 
 
-def _revolved(profile):
-    """Solid of revolution about Z of a closed polygon [(r, zeta), ...]."""
-    pts = [App.Vector(float(r), 0.0, float(z)) for r, z in profile]
-    wire = Part.makePolygon(pts + [pts[0]])
-    return Part.Face(wire).revolve(App.Vector(), App.Vector(0, 0, 1), 360)
+def _planar(z, outer, holes=()):
+    """Planar face at height z: outer boundary (edges in order) and hole wires."""
+    wire = Part.Wire(outer) if not isinstance(outer, Part.Wire) else outer
+    if not shapes._counter_clockwise(wire):
+        wire.reverse()
+    inner = []
+    for h in holes:
+        h = Part.Wire(h) if not isinstance(h, Part.Wire) else h
+        if shapes._counter_clockwise(h):
+            h.reverse()
+        inner.append(h)
+    return Part.Face(Part.Plane(App.Vector(0, 0, z), App.Vector(0, 0, 1)), [wire] + inner)
 
 
-def flexspline_body(design, result, rows, tooth_curve, rim=0.0, progress=0.0, deformed=True, dims=None):
+def _sector_face(z, outer, inner):
+    a0, a1 = shapes._chain_ends([outer])
+    b0, b1 = shapes._chain_ends([inner])
+    return _planar(z, [outer, shapes._line(a1, b1), inner, shapes._line(b0, a0)])
+
+
+def _circle(radius, z, centre=(0.0, 0.0)):
+    return Part.Circle(App.Vector(centre[0], centre[1], z), App.Vector(0, 0, 1), radius).toShape()
+
+
+def _holes(radius, count, bolt_radius, z):
+    angles = 2 * np.pi * (np.arange(count) + 0.5) / count
+    return [Part.Wire(_circle(radius, z, (bolt_radius * np.sin(a), bolt_radius * np.cos(a)))) for a in angles]
+
+
+def _level(design, result, zeta, omega, delta, tooth_curve, bore, wall, deformed, progress, rim):
+    """One tooth-ring level at zeta: per tooth (tooth curve, bore piece, wall-outer
+    piece), lifted to zeta."""
+    outline = coning.thinned(result.outline, delta)
+    wg = _wg(design, omega)
+    curve = tooth_curve(outline)
+    teeth = bodies.flexspline_sectors(design, wg, outline, curve, rim, progress, deformed, inner=bore)
+    outer = bodies.flexspline_sectors(design, wg, outline, curve, rim, progress, deformed, inner=bore + wall)
+    return ([_lift(s[0], zeta)[0] for s in teeth], [_lift(s[1], zeta)[0] for s in teeth],
+            [_lift(s[1], zeta)[0] for s in outer])
+
+
+def body_type(design, result, rows, tooth_curve, rim=0.0, progress=0.0, deformed=True, dims=None):
     """The cup or hat flexspline as one solid in the drive's frame (tooth ring over
-    z = 0 .. b). ``rows``: the engine's per-section rows (figures["sections"]) or
-    None; ``tooth_curve(outline)``: the B-spline of a tooth outline."""
+    z = 0 .. b), its faces built and sewn one by one (no booleans: OCC's fuse of the
+    ruled tooth ring with the tube did not finish in 10 min at Z_F = 40).
+    ``rows``: the engine's per-section rows (figures["sections"]) or None;
+    ``tooth_curve(outline)``: the B-spline of a tooth outline."""
     dims = dims or dimensions(design)
     rim = rim or bodies.default_rim(design)
-    bore = result.outline[:, 1].min() - rim  # offset of the bore from the neutral layer
-    r_i = design.r_m + bore
-    t = dims.wall
-    ring, _ = tooth_ring(design, result, rows, tooth_curve, bore + t / 2, deformed, progress, rim)
-    levels, heights = tube_levels(design, bore, bore + t, deformed, progress)
-    tube = shapes.sector_stack(levels, heights)
-    half = dims.diaphragm / 2
-    if design.flexspline_body == "cup":
-        r_b, r_h = dims.bore / 2, dims.hub_diameter / 2
-        bottom = -half - dims.hub_length
-        end = _revolved([(r_b, bottom), (r_h, bottom), (r_h, -half), (r_i + t / 2, -half),
-                         (r_i + t / 2, half), (r_b, half)])
-        bolt_r, hole_z = (r_b + r_h) / 2, (bottom - 1.0, half - bottom + 2.0)
+    z_f = design.z_flex
+    bore = result.outline[:, 1].min() - rim  # offsets from the neutral layer
+    wall = dims.wall_thickness
+    r_i, r_o = design.r_m + bore, design.r_m + bore + wall
+    t_d = dims.diaphragm_thickness
+    levels = [_level(design, result, zeta, omega, delta, tooth_curve, bore, wall, deformed, progress, rim)
+              for zeta, omega, delta in _levels(design, result, rows)]
+    zetas = [lv[0] for lv in _levels(design, result, rows)]
+    faces = []
+    teeth_top, bore_top, _ = levels[-1]
+    teeth_rear, bore_rear, wall_rear = levels[0]
+    faces += [_sector_face(zetas[-1], t, b) for t, b in zip(teeth_top, bore_top)]       # open end
+    faces += [_sector_face(zetas[0], t, w) for t, w in zip(teeth_rear, wall_rear)]      # shoulder
+    for (t0, b0, _), (t1, b1, _) in zip(levels, levels[1:]):                             # teeth, bore
+        faces += [Part.makeRuledSurface(a, b) for a, b in zip(t0 + b0, t1 + b1)]
+    bore_0, wall_0 = _arcs(r_i, z_f, 0.0), _arcs(r_o, z_f, 0.0)                          # round at zeta = 0
+    faces += [Part.makeRuledSurface(a, b) for a, b in zip(wall_0 + bore_0, wall_rear + bore_rear)]
+    back = -t_d
+    if design.body_type == "cup":
+        r_b, r_h = dims.bore_diameter / 2, dims.hub_diameter / 2
+        bottom = back - dims.hub_length
+        bolt_r = (r_b + r_h) / 2
+        wall_back = _arcs(r_o, z_f, back)
+        faces += [Part.makeRuledSurface(a, b) for a, b in zip(wall_back, wall_0)]
+        faces.append(_planar(0.0, bore_0, [Part.Wire(_circle(r_b, 0.0))] + _holes(dims.bolt_diameter / 2,
+                                                                                   dims.bolts, bolt_r, 0.0)))
+        faces.append(_planar(back, wall_back, [Part.Wire(_circle(r_h, back))]))
+        faces.append(_circle(r_h, bottom).extrude(App.Vector(0, 0, back - bottom)))
+        faces.append(_planar(bottom, [_circle(r_h, bottom)], [Part.Wire(_circle(r_b, bottom))]
+                             + _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, bottom)))
+        faces.append(_circle(r_b, bottom).extrude(App.Vector(0, 0, -bottom)))
+        faces += [h.Edges[0].extrude(App.Vector(0, 0, -bottom))
+                  for h in _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, bottom)]
     else:  # hat: the diaphragm turned outward into a flange
         r_f = dims.flange_diameter / 2
-        end = _revolved([(r_i + t / 2, -half), (r_f, -half), (r_f, half), (r_i + t / 2, half)])
-        bolt_r, hole_z = (r_i + t + r_f) / 2, (-half - 1.0, 2 * half + 2.0)
-    solid = tube.fuse([ring, end])
-    holes = [Part.makeCylinder(dims.bolt_diameter / 2, hole_z[1],
-                               App.Vector(bolt_r * np.cos(a), bolt_r * np.sin(a), hole_z[0]))
-             for a in 2 * np.pi * (np.arange(dims.bolts) + 0.5) / dims.bolts]
-    if holes:
-        solid = solid.cut(holes)
-    solids = solid.Solids
-    if len(solids) != 1:
-        raise RuntimeError(f"the {design.flexspline_body} body came out as {len(solids)} solids")
-    body = solids[0]
+        bolt_r = (r_o + r_f) / 2
+        bore_back = _arcs(r_i, z_f, back)
+        faces += [Part.makeRuledSurface(a, b) for a, b in zip(bore_back, bore_0)]
+        holes = _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, 0.0)
+        faces.append(_planar(0.0, [_circle(r_f, 0.0)], [Part.Wire(wall_0)] + holes))
+        faces.append(_circle(r_f, back).extrude(App.Vector(0, 0, t_d)))
+        faces.append(_planar(back, [_circle(r_f, back)], [Part.Wire(bore_back)]
+                             + _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, back)))
+        faces += [h.Edges[0].extrude(App.Vector(0, 0, t_d))
+                  for h in _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, back)]
+    shell = Part.Compound(faces)
+    shell.sewShape()
+    if shell.ShapeType != "Shell":
+        raise RuntimeError(f"the {design.body_type} body's {len(faces)} faces did not sew into one shell")
+    body = Part.Solid(shell)
+    if body.Volume < 0:
+        body = Part.Solid(shell.reversed())
     body.translate(App.Vector(0, 0, design.face_width - design.length))  # zeta -> the drive's z
     return body

@@ -12,7 +12,10 @@ import os
 from ..core.errors import DesignError
 from . import freecad_path
 
-CAD_KEYS = ("face_width", "outer_diameter")
+#: CAD-only keys of the design file: the circular spline's outer diameter and the
+#: cup and hat dimensions (flexbody.PROPORTIONS), mm (bolts: a count); 0 = automatic
+CAD_KEYS = ("outer_diameter", "wall_thickness", "diaphragm_thickness", "hub_diameter", "hub_length",
+            "bore_diameter", "flange_diameter", "bolt_diameter", "bolts")
 
 
 def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator_body=False):

@@ -54,7 +54,7 @@ import warnings
 
 import numpy as np
 
-from . import envelope, verify
+from . import envelope, profile, verify
 from .errors import DesignWarning, Refusal
 from .figures import contact_width, working_rays
 from .fitting import normal_factor
@@ -86,7 +86,7 @@ def positions(design):
 
 def omega_at(design, z):
     """omega*(z) = omega* z / L_ref for a cup or hat, omega* for a ring."""
-    if design.flexspline_body not in CONED:
+    if design.body_type not in CONED:
         return np.full(np.shape(z), design.omega_star, dtype=float)
     return design.omega_star * np.asarray(z, dtype=float) / reference_length(design)
 
@@ -95,7 +95,7 @@ def section_design(design, omega):
     """The single-section design with the deformation of one section."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DesignWarning)
-        return design.replace(omega_star=float(omega), sections=1, generating_section=-1, flexspline_body="ring")
+        return design.replace(omega_star=float(omega), sections=1, generating_section=-1, body_type="ring")
 
 
 def relief(design, z, z_gen, coefficient):
@@ -116,16 +116,24 @@ def thinned(outline, delta):
     return outline - delta * vertex_normals(outline)
 
 
-def exact_envelope(design, outline=None):
+def exact_envelope(design, outline=None, extra=()):
     """(theta, r, phi) of the section's exact envelope over one pitch (the engine's
-    rays, refined over continuous phi), and the step of its sampled family."""
+    rays and the ``extra`` rays, refined over continuous phi), and the step of its
+    sampled family."""
     outline = design.outline() if outline is None else outline
     table = TabulatedPose(wave_generator(design))
     phi = np.linspace(-np.pi / 2, np.pi / 2, design.steps)
     X, Y = place(outline, table.pose(phi))
-    b = envelope.polar_boundary(X, Y, design.pitch_angle, design.rays + 1, outline, table, phi,
-                                1e-5 * design.module)
-    return b.theta, b.r, b.phi, phi[1] - phi[0]
+    skip = 1e-5 * design.module
+    b = envelope.polar_boundary(X, Y, design.pitch_angle, design.rays + 1, outline, table, phi, skip)
+    extra = np.asarray(extra, dtype=float)
+    extra = extra[(extra > b.theta[0]) & (extra < b.theta[-1])]
+    if not extra.size:
+        return b.theta, b.r, b.phi, phi[1] - phi[0]
+    r, ph = envelope.envelope_at(extra, X, Y, design.pitch_angle, outline, table, phi, skip=skip)
+    theta = np.concatenate([b.theta, extra])
+    order = np.argsort(theta, kind="stable")
+    return theta[order], np.concatenate([b.r, r])[order], np.concatenate([b.phi, ph])[order], phi[1] - phi[0]
 
 
 def against(result, design, outline=None):
@@ -133,7 +141,9 @@ def against(result, design, outline=None):
     generating section's engine result); see the module docstring."""
     outline = design.outline() if outline is None else outline
     theta_p, r_p, slope_p = verify.profile_radius(result.pieces)
-    theta, r_env, phi_env, step = exact_envelope(design, outline)
+    # the profile's junctions too: where a flank meets a tip arc, the envelope of another
+    # section may peak between two rays
+    theta, r_env, phi_env, step = exact_envelope(design, outline, profile.junctions(result.pieces))
     r_cs = np.interp(theta, theta_p, r_p)
     gap = (r_cs - r_env) * normal_factor(r_cs, np.interp(theta, theta_p, slope_p))
     worst = int(np.argmin(gap))

@@ -67,7 +67,7 @@ PARAMS = [
           kind=str, choices=("polar", "cartesian")),
     Param("face_width", 10.0, "mm", "face width b of the teeth (axial length of the tooth ring)", low=0.0,
           low_open=True, high=5000.0),
-    Param("flexspline_body", "ring", "", "flexspline body: ring (tooth ring on its rim, deformed the same along "
+    Param("body_type", "ring", "", "flexspline body: ring (tooth ring on its rim, deformed the same along "
           "the face width), cup or hat (wall closed by a diaphragm: the deformation grows along the face width, "
           "coning)", kind=str, choices=("ring", "cup", "hat")),
     Param("body_length", 0.0, "mm", "cup or hat: axial length L from the diaphragm to the open end "
@@ -149,10 +149,10 @@ class Design(_Fields):
             raise DesignError("neutral_offset", f"{self.neutral_offset:g} mm: allowed 0 <= e <= {MAX_OFFSET:g} m "
                               f"and e < r_F / 2, here e <= {limit:.4g} mm (the neutral layer lies in the rim "
                               "under the tooth: e = rim half-thickness + dedendum, 1 to 3 m in practice)")
-        if self.flexspline_body != "ring":
+        if self.body_type != "ring":
             length = self.length
             if length <= self.face_width:
-                raise DesignError("body_length", f"L = {length:.4g} mm: a {self.flexspline_body} needs "
+                raise DesignError("body_length", f"L = {length:.4g} mm: a {self.body_type} needs "
                                   f"L > face_width = {self.face_width:g} mm (the teeth sit at its open end)")
         if self.generating_section >= self.sections:
             raise DesignError("generating_section", f"{self.generating_section}: allowed -1 (automatic) or "

@@ -102,7 +102,7 @@ def draw_sections(fig, result):
     ax0.set_ylim(min(-0.5, min(r["min_clearance"] for r in rows) * 1.2e3), top)
     ax0.set_xlabel("polar angle across the tooth space (deg)")
     ax0.set_ylabel("clearance to the profile (um)")
-    ax0.set_title(f"{result.design.flexspline_body} flexspline, {len(rows)} sections: clearance at any "
+    ax0.set_title(f"{result.design.body_type} flexspline, {len(rows)} sections: clearance at any "
                   "wave-generator angle")
     ax0.legend(fontsize=7, loc="upper right")
     ax0.grid(alpha=0.3)
