@@ -41,6 +41,8 @@ OUTPUTS = [
     ("MeshingOutGap", "App::PropertyLength", "max_meshing_out_gap", "largest gap during meshing-out"),
     ("FitDeviation", "App::PropertyLength", "fit_max_deviation", "largest deviation of the fitted flank"),
 ]
+#: design keys a ring body's engine result does not depend on (edits recompute only the solids)
+RING_INDEPENDENT = ("face_width", "body_length", "relief")
 #: CAD-only dimensions of the cup and hat bodies (flexbody.PROPORTIONS; 0 = the proportion)
 BODY_DIMENSIONS = [("WallThickness", "App::PropertyLength", "wall_thickness", "cup or hat wall thickness t"),
                    ("DiaphragmThickness", "App::PropertyLength", "diaphragm_thickness",
@@ -313,7 +315,11 @@ class HarmonicDrive:
     def result(self, obj):
         """The engine result for the object's current design (cached on the design)."""
         data = self.design_dict(obj)
-        key = json.dumps(data, sort_keys=True) + _file_stamp(data)
+        keyed = dict(data)
+        if data.get("body_type", "ring") == "ring":  # the ring's mesh is the same along its width
+            for name in RING_INDEPENDENT:
+                keyed.pop(name, None)
+        key = json.dumps(keyed, sort_keys=True) + _file_stamp(data)
         cache = getattr(self, "_cache", None)
         if cache and cache[0] == key:
             return cache[1]

@@ -129,7 +129,7 @@ def _level(design, result, zeta, omega, delta, tooth_curve, bore, wall, deformed
             [_lift(s[1], zeta)[0] for s in outer])
 
 
-def body_type(design, result, rows, tooth_curve, rim=0.0, progress=0.0, deformed=True, dims=None):
+def flexspline_body(design, result, rows, tooth_curve, rim=0.0, progress=0.0, deformed=True, dims=None):
     """The cup or hat flexspline as one solid in the drive's frame (tooth ring over
     z = 0 .. b), its faces built and sewn one by one (no booleans: OCC's fuse of the
     ruled tooth ring with the tube did not finish in 10 min at Z_F = 40).

@@ -30,14 +30,18 @@ def bore_polygon(profile, z):
 
 
 def test_solid_is_valid_closed_and_has_the_right_volume(drive):
+    """One valid solid of few faces (one per tooth space, sector end faces); its exact
+    volume (CircularSplineVolume, Gauss-Legendre on every knot span) agrees with an
+    independent polygon of the engine's profile to 1e-5 (the polygon's own chord error)."""
     shape = drive.Shape
     assert shape.isValid() and shape.isClosed() and len(shape.Solids) == 1
     result = drive.Proxy.result(drive)
     d = result.design
+    assert len(shape.Faces) <= 4 * d.z_circular + 2
     area_bore = polygon_area(bore_polygon(result.profile, d.z_circular))
     outer = drive.Shape.BoundBox.XMax
     expected = (math.pi * outer ** 2 - area_bore) * drive.FaceWidth.Value
-    assert shape.Volume == pytest.approx(expected, rel=1e-3)
+    assert drive.CircularSplineVolume == pytest.approx(expected, rel=1e-5)
 
 
 def test_tooth_count_from_faces(drive):

@@ -1,0 +1,142 @@
+"""The drive's bodies as solids: ring flexspline and wave generator at 80 to 400 teeth
+(one valid solid each, exact volume against an independent polygon), cup and hat
+bodies (valid single solids that survive a STEP round trip, dimensions from the
+stated proportions), and the interference check of a coned cup."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+from .conftest import freecad
+
+App = freecad()
+import Part  # noqa: E402
+
+from freecad_harmonic.core import Design, run_design  # noqa: E402
+from freecad_harmonic.core.kinematics import wave_generator  # noqa: E402
+from freecad_harmonic.cad import bodies, flexbody, interference, make_harmonic_drive, shapes  # noqa: E402
+
+
+def chain_points(wire, deflection):
+    """The wire's points in the order of the chain (each edge turned to continue it)."""
+    edges = wire.OrderedEdges
+    out = []
+    for e in edges:
+        pts = e.discretize(Deflection=deflection)
+        if out:
+            if (pts[0] - out[-1]).Length > (pts[-1] - out[-1]).Length:
+                pts = pts[::-1]
+        elif len(edges) > 1:
+            nxt = [v.Point for v in edges[1].Vertexes]
+            if min((pts[0] - q).Length for q in nxt) < min((pts[-1] - q).Length for q in nxt):
+                pts = pts[::-1]
+        out += pts
+    return np.array([[p.x, p.y] for p in out])
+
+
+def polygon_section_area(solid, deflection=1e-6):
+    """Area of the solid's bottom end faces from dense polygons of their wires (shapely)."""
+    from shapely.geometry import Polygon
+    z0 = solid.BoundBox.ZMin
+    total = 0.0
+    for f in solid.Faces:
+        if isinstance(f.Surface, Part.Plane) and abs(f.BoundBox.ZMax - z0) < 1e-9:
+            areas = sorted((Polygon(chain_points(w, deflection)).area for w in f.Wires), reverse=True)
+            total += areas[0] - sum(areas[1:])
+    return total
+
+
+def tooth(d, outline):
+    return bodies.tooth_curve(outline, 0.02 * d.module, d.r_m, d.module)
+
+
+@pytest.mark.parametrize("z_flex, module", [(80, 1.0), (100, 0.2), (120, 0.2), (400, 0.2)])
+def test_ring_flexspline_and_wave_generator_are_single_valid_solids(z_flex, module):
+    d = Design.from_dict({"z_flex": z_flex, "z_circular": z_flex + 2, "module": module})
+    r = run_design(d)
+    wg = wave_generator(d)
+    width = 3.0
+    for deformed in (True, False):
+        fs = bodies.flexspline(d, wg, r.outline, tooth(d, r.outline), width, deformed=deformed)
+        assert fs.isValid() and len(fs.Solids) == 1 and fs.isClosed()
+        exact = shapes.prism_volume(fs, width)
+        assert exact == pytest.approx(polygon_section_area(fs) * width, rel=1e-4)
+    gen = bodies.wave_generator(d, wg, r.outline, width)
+    assert gen.isValid() and len(gen.Solids) == 1
+    assert shapes.prism_volume(gen, width) == pytest.approx(polygon_section_area(gen) * width, rel=1e-4)
+    assert gen.Volume == pytest.approx(shapes.prism_volume(gen, width), rel=1e-4)  # smooth: OCC agrees
+
+
+def test_circular_spline_step_round_trip(drive, tmp_path):
+    """Read back as one valid solid of the same few faces (the end faces in sectors)."""
+    path = str(tmp_path / "cs.step")
+    drive.Shape.exportStep(path)
+    back = Part.read(path)
+    assert len(back.Solids) == 1 and back.isValid()
+    assert len(back.Faces) == len(drive.Shape.Faces) <= 4 * drive.ZCircular + 2
+    assert shapes.prism_volume(back, drive.FaceWidth.Value) == pytest.approx(drive.CircularSplineVolume, rel=1e-9)
+
+
+SMALL = {"z_flex": 60, "z_circular": 62, "module": 0.3, "face_width": 3.0, "sections": 3}
+
+
+@pytest.fixture(scope="module", params=["cup", "hat"])
+def body_design(request):
+    d = Design.from_dict(dict(SMALL, body_type=request.param))
+    return d, run_design(d)
+
+
+@pytest.mark.parametrize("deformed", [False, True])
+def test_cup_and_hat_are_valid_single_solids_through_step(body_design, deformed, tmp_path):
+    d, r = body_design
+    solid = flexbody.flexspline_body(d, r, r.figures["sections"], lambda o: tooth(d, o), deformed=deformed)
+    assert solid.isValid() and len(solid.Solids) == 1 and solid.isClosed() and solid.Volume > 0
+    path = str(tmp_path / "fs.step")
+    solid.exportStep(path)
+    back = Part.read(path)
+    assert len(back.Solids) == 1 and back.isValid()
+    assert back.Volume == pytest.approx(solid.Volume, rel=1e-5)  # (OCC integrates what STEP gives back)
+    dims = flexbody.dimensions(d)
+    dia = d.module * d.z_flex
+    bb = solid.BoundBox
+    assert bb.ZMax == pytest.approx(d.face_width)  # the open end is the circular spline's far face
+    if d.body_type == "cup":  # diaphragm and hub behind the length L
+        assert bb.ZMin == pytest.approx(d.face_width - 0.8 * dia - 0.02 * dia - 0.08 * dia)
+    else:  # the flange: 1.4 d across
+        assert bb.ZMin == pytest.approx(d.face_width - 0.8 * dia - 0.02 * dia)
+        assert bb.XLength == pytest.approx(1.4 * dia, rel=1e-6)
+    assert dims.wall_thickness == pytest.approx(0.008 * dia)
+
+
+def test_coned_body_deforms_at_the_open_end_only(body_design):
+    """Deformed, the open end is elliptical (major axis along +Y at angle 0) and the
+    diaphragm end round."""
+    d, r = body_design
+    solid = flexbody.flexspline_body(d, r, r.figures["sections"], lambda o: tooth(d, o), deformed=True)
+    z_top = d.face_width
+    top = solid.slice(App.Vector(0, 0, 1), z_top - 1e-3)
+    bb = Part.Compound(top).BoundBox
+    assert bb.YLength > bb.XLength + d.module  # the major axis sits on Y
+    rear = solid.slice(App.Vector(0, 0, 1), d.face_width - d.length + 0.05 * d.length)
+    rb = Part.Compound(rear).BoundBox
+    assert abs(rb.YLength - rb.XLength) < abs(bb.YLength - bb.XLength) / 4
+
+
+def test_cup_drive_in_the_feature_and_its_interference(doc):
+    drive = make_harmonic_drive(doc, BodyType="cup", Sections=3, ShowFlexspline=True, ShowWaveGenerator=True,
+                                ZFlex=60, ZCircular=62, Module=0.3, FaceWidth=3.0, CheckInterference=True)
+    assert drive.Status == "ok", drive.Status
+    fs = doc.getObject(drive.FlexsplineBody)
+    assert fs.Shape.isValid() and len(fs.Shape.Solids) == 1 and drive.FlexsplineVolume > 0
+    assert drive.InterferenceAt.startswith("none"), drive.InterferenceAt
+    # a fat tooth collides somewhere along the coned face width
+    import dataclasses
+    result = drive.Proxy.result(drive)
+    fat = dataclasses.replace(result, outline=result.outline * [1.03, 1.0])
+    local = drive.Shape.copy()
+    local.Placement = App.Placement()
+    found = interference.check(local, result.design, fat, result.figures["sections"],
+                               lambda o: tooth(result.design, o), 0.0)
+    assert found.volume > 10 * interference.tolerance(result.design)
+    assert 0 <= found.where[2] <= drive.FaceWidth.Value + 1e-9
