@@ -6,12 +6,15 @@
 Links ``<Mod>/HarmonicDrive`` to this repository in every Mod folder FreeCAD reads on
 Linux: ``~/.local/share/FreeCAD/Mod`` (0.20 and 1.0), plus the legacy
 ``~/.FreeCAD/Mod`` when that folder exists. Idempotent: a correct link is left as it
-is; a stale link, a link elsewhere or an old copied folder of that name is replaced,
-so nothing stale stays behind.
+is, and a dangling link (its target gone) is replaced.
+
+It never deletes what it did not create: a real folder or file of that name (a git
+clone with local edits, the Addon Manager's copy) or a link to another place is left
+untouched, and the script says so in one line and exits 1. ``--uninstall`` removes
+only links that point to this repository.
 """
 import argparse
 import os
-import shutil
 import sys
 
 NAME = "HarmonicDrive"
@@ -26,36 +29,44 @@ def mod_folders(home):
     return folders
 
 
-def _remove(path):
-    if os.path.islink(path) or os.path.isfile(path):
-        os.unlink(path)
-    elif os.path.isdir(path):
-        shutil.rmtree(path)
+def _ours(path):
+    """True for a link to this repository (the only thing the script creates)."""
+    return os.path.islink(path) and os.path.realpath(path) == os.path.realpath(REPO)
 
 
 def install(home):
-    done = []
+    """(lines, refused): what was done in each Mod folder, and whether a folder held
+    something that is not ours."""
+    done, refused = [], False
     for folder in mod_folders(home):
         os.makedirs(folder, exist_ok=True)
         target = os.path.join(folder, NAME)
-        if os.path.islink(target) and os.path.realpath(target) == os.path.realpath(REPO):
+        if _ours(target):
             done.append(f"{target}: already linked")
             continue
-        if os.path.lexists(target):
-            _remove(target)
+        if os.path.islink(target) and not os.path.exists(target):
+            os.unlink(target)  # a dangling link: nothing is lost
+        elif os.path.lexists(target):
+            kind = f"a link to {os.readlink(target)}" if os.path.islink(target) else "a folder or file"
+            done.append(f"{target}: left alone, it is {kind} this script did not create "
+                        "(move it away, then install again)")
+            refused = True
+            continue
         os.symlink(REPO, target)
         done.append(f"{target} -> {REPO}")
-    return done
+    return done, refused
 
 
 def uninstall(home):
     done = []
     for folder in mod_folders(home):
         target = os.path.join(folder, NAME)
-        if os.path.lexists(target):
-            _remove(target)
+        if _ours(target):
+            os.unlink(target)
             done.append(f"removed {target}")
-    return done
+        elif os.path.lexists(target):
+            done.append(f"{target}: left alone (not a link to {REPO})")
+    return done, False
 
 
 def main(argv=None):
@@ -63,9 +74,10 @@ def main(argv=None):
     parser.add_argument("--uninstall", action="store_true")
     parser.add_argument("--home", default=os.path.expanduser("~"), help="home folder (default: yours)")
     args = parser.parse_args(argv)
-    for line in (uninstall if args.uninstall else install)(args.home):
+    lines, refused = (uninstall if args.uninstall else install)(args.home)
+    for line in lines:
         print(line)
-    return 0
+    return 1 if refused else 0
 
 
 if __name__ == "__main__":

@@ -7,4 +7,12 @@ from .freecad_path import ensure as _ensure
 
 _ensure()
 
-from .feature import make_harmonic_drive  # noqa: E402,F401
+
+
+def make_harmonic_drive(doc=None, name="HarmonicDrive", **properties):
+    """Create a Harmonic Drive feature (see :func:`.feature.make_harmonic_drive`).
+    The feature module is imported here, not with the package, so that FreeCAD's
+    start-up (Init.py: the restore observer) stays light."""
+    from .feature import make_harmonic_drive as make
+
+    return make(doc, name, **properties)

@@ -44,7 +44,7 @@ def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator
         props["ShowFlexspline"] = bool(flexspline)
         props["ShowWaveGenerator"] = bool(wave_generator_body)
         obj = make_harmonic_drive(doc, **props)
-        if obj.Status != "ok" or obj.Shape.isNull():
+        if not obj.Status.startswith("ok") or obj.Shape.isNull():
             raise DesignError("design", obj.Status)
         result = obj.Proxy.result(obj)
         with staging as tmp:

@@ -66,11 +66,16 @@ class CreateHarmonicDrive(_Command):
         Gui.doCommand("import freecad_harmonic")
         Gui.doCommand("drive = freecad_harmonic.make_harmonic_drive(App.ActiveDocument)")
         view = Gui.ActiveDocument.ActiveView if Gui.ActiveDocument else None
-        for kind in ("pdbody", "part"):
-            active = view.getActiveObject(kind) if view and hasattr(view, "getActiveObject") else None
-            if active is not None:
-                Gui.doCommand(f"App.ActiveDocument.getObject({active.Name!r}).addObject(drive)")
-                break
+        body = view.getActiveObject("pdbody") if view and hasattr(view, "getActiveObject") else None
+        part = view.getActiveObject("part") if view and hasattr(view, "getActiveObject") else None
+        if body is not None:  # a Body takes PartDesign features only: the drive goes beside it
+            part = body.getParentGeoFeatureGroup()
+            where = f"in Part {part.Label!r}" if part is not None else "at the document's top level"
+            App.Console.PrintWarning(f"Harmonic drive: a PartDesign Body holds only PartDesign features, so the "
+                                     f"drive is placed beside Body {body.Label!r}, {where}\n")
+        if part is not None:
+            Gui.doCommand(f"App.ActiveDocument.getObject({part.Name!r}).addObject(drive)")
+            Gui.doCommand("freecad_harmonic.cad.feature.adopt_all(drive)")
         App.ActiveDocument.commitTransaction()
         Gui.doCommand("App.ActiveDocument.recompute()")
 

@@ -240,3 +240,37 @@ def test_cache_follows_the_points_file_content(doc, tmp_path):
     drive.touch()
     doc.recompute()
     assert drive.Status == "ok" and drive.Shape.Volume != pytest.approx(before, rel=1e-9)
+
+
+def test_children_live_in_the_drives_part_and_move_with_it(doc):
+    part = doc.addObject("App::Part", "Part")
+    drive = feature.make_harmonic_drive(doc, ZFlex=60, ZCircular=62, Module=0.5, FaceWidth=3.0, ShowFlexspline=True,
+                                ShowWaveGenerator=True)
+    part.addObject(drive)
+    drive.touch()
+    doc.recompute()
+    children = [doc.getObject(getattr(drive, p)) for p in ("FlexsplineBody", "WaveGeneratorBody", "ToothSpaceSketch")]
+    assert all(c in part.Group for c in children)
+    part.Placement = App.Placement(App.Vector(10, -4, 7), App.Rotation(App.Vector(1, 0, 0), 90))
+    doc.recompute()
+    want = drive.getGlobalPlacement()
+    assert want.Base == part.Placement.Base
+    for c in children:
+        got = c.getGlobalPlacement()
+        assert (got.Base - want.Base).Length < 1e-9 and got.Rotation.isSame(want.Rotation, 1e-12)
+
+
+def test_generated_sketch_is_marked_and_edits_are_reported(drive):
+    import Part
+    sketch = feature.tooth_space_sketch(drive)
+    assert "generated" in sketch.Label2 and sketch.getEditorMode("Geometry") == ["ReadOnly"]
+    sketch.addGeometry(Part.LineSegment(App.Vector(0, 0, 0), App.Vector(1, 1, 0)), False)
+    sketch.recompute()
+    drive.touch()
+    drive.Document.recompute()
+    assert drive.Status.startswith("ok; the edits to the generated sketch")
+    result = drive.Proxy.result(drive)
+    assert len(sketch.Geometry) == len(result.pieces)  # the edit is gone
+    drive.touch()
+    drive.Document.recompute()
+    assert drive.Status == "ok"  # nothing edited since

@@ -12,19 +12,44 @@ sys.path.insert(0, os.path.join(ROOT, "tools"))
 import install_workbench  # noqa: E402
 
 
-def test_install_is_idempotent_and_replaces_stale(tmp_path):
+def test_install_is_idempotent_and_uninstall_removes_only_its_links(tmp_path):
     home = str(tmp_path)
     os.makedirs(os.path.join(home, ".FreeCAD"))
-    stale = os.path.join(home, ".FreeCAD", "Mod", "HarmonicDrive")
-    os.makedirs(stale)  # an old copied install
-    install_workbench.install(home)
-    second = install_workbench.install(home)
+    first, refused = install_workbench.install(home)
+    second, _ = install_workbench.install(home)
+    assert not refused
     for folder in install_workbench.mod_folders(home):
         link = os.path.join(folder, "HarmonicDrive")
         assert os.path.islink(link) and os.path.realpath(link) == os.path.realpath(ROOT)
     assert all("already linked" in line for line in second)
     install_workbench.uninstall(home)
     assert not any(os.path.lexists(os.path.join(f, "HarmonicDrive")) for f in install_workbench.mod_folders(home))
+
+
+def test_install_never_deletes_what_it_did_not_create(tmp_path):
+    """A real folder (a git clone with local edits) and a link elsewhere survive both
+    install and uninstall; the script says why and exits 1; a dangling link is replaced."""
+    home = str(tmp_path)
+    os.makedirs(os.path.join(home, ".FreeCAD", "Mod"))
+    clone = os.path.join(home, ".FreeCAD", "Mod", "HarmonicDrive")
+    os.makedirs(clone)
+    with open(os.path.join(clone, "my_edits.py"), "w") as fh:
+        fh.write("# local work\n")
+    other = tmp_path / "elsewhere"
+    other.mkdir()
+    link = os.path.join(home, ".local", "share", "FreeCAD", "Mod", "HarmonicDrive")
+    os.makedirs(os.path.dirname(link))
+    os.symlink(str(other), link)
+    lines, refused = install_workbench.install(home)
+    assert refused and sum("left alone" in line for line in lines) == 2
+    assert install_workbench.main(["--home", home]) == 1
+    install_workbench.uninstall(home)
+    assert os.path.isfile(os.path.join(clone, "my_edits.py"))
+    assert os.path.islink(link) and os.path.realpath(link) == os.path.realpath(str(other))
+    os.unlink(link)
+    os.symlink(str(tmp_path / "gone"), link)  # dangling
+    lines, _ = install_workbench.install(home)
+    assert os.path.realpath(link) == os.path.realpath(ROOT)
 
 
 @pytest.mark.skipif(shutil.which("freecadcmd") is None, reason="freecadcmd not installed")
@@ -59,3 +84,21 @@ def test_installed_workbench_restores_saved_drives(tmp_path):
     env = dict(os.environ, HOME=str(tmp_path))
     proc = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, env=env, timeout=300)
     assert "LIVE True ok" in proc.stdout + proc.stderr
+
+
+def test_package_xml_is_complete_for_freecads_own_reader():
+    """FreeCAD's metadata class (the Addon Manager's reader) sees the name, a real
+    license file, the URLs, the workbench with its class and icon, and every runtime
+    dependency the package imports."""
+    App = pytest.importorskip("FreeCAD")
+    md = App.Metadata(os.path.join(ROOT, "package.xml"))
+    assert md.Name == "Harmonic Drive" and md.Version
+    licenses = md.License
+    assert licenses and all(os.path.isfile(os.path.join(ROOT, lic["file"])) for lic in licenses)
+    urls = {u["type"]: u["location"] for u in md.Urls}
+    assert {"repository", "bugtracker"} <= set(urls) and all(u.startswith("https://") for u in urls.values())
+    wb = md.Content["workbench"][0]
+    assert wb.Name == "Harmonic Drive" and wb.Classname == "HarmonicDriveWorkbench"
+    assert os.path.isfile(os.path.join(ROOT, wb.Icon)) and os.path.isfile(os.path.join(ROOT, md.Icon))
+    depends = {d["package"] for d in md.Depend}
+    assert {"numpy", "scipy", "matplotlib", "shapely", "ezdxf"} <= depends
