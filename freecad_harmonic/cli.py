@@ -295,6 +295,7 @@ def cmd_build(args):
 
     data, cad = design_from_args(args, headless.CAD_KEYS)
     headless.build(data, cad, args.out, stl=args.stl, flexspline=args.flexspline,
+                   dxf_polyline=args.dxf_polyline, check_interference=args.check_interference,
                    wave_generator_body=args.wave_generator_body)
     return 0
 
@@ -368,6 +369,10 @@ def parser():
     build.add_argument("--stl", action="store_true", help="also write STL files")
     build.add_argument("--flexspline", action="store_true", help="also build the flexspline body")
     build.add_argument("--wave-generator-body", action="store_true", help="also build the wave-generator body")
+    build.add_argument("--dxf-polyline", action="store_true",
+                       help="also write bore_polyline.dxf (R12, one POLYLINE) for programs without SPLINE")
+    build.add_argument("--check-interference", action="store_true",
+                       help="intersect the flexspline teeth with the circular-spline solid at three angles")
     build.set_defaults(func=cmd_build)
     return top
 

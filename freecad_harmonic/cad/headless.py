@@ -2,8 +2,10 @@
 
 Writes DIR/drive.FCStd, DIR/circular_spline.step, DIR/flexspline.step and
 DIR/wave_generator.step when asked (and .stl of each with --stl), the bore as
-bore.dxf, bore.svg, bore.csv, plus the engine's outputs (envelope.csv, profile.csv,
-report.json). The design JSON is the
+bore.dxf (SPLINE and ARC entities), bore.svg, bore.csv (and bore_polyline.dxf with
+--dxf-polyline), plus the engine's outputs and pictures (envelope.csv, profile.csv,
+report.json, envelope.png, fit_deviation.png, and sections.png for a cup or hat with
+sections). The design JSON is the
 one ``envelope`` reads, plus the CAD-only keys ``face_width`` and
 ``outer_diameter`` (mm; 0 = automatic).
 """
@@ -18,7 +20,8 @@ CAD_KEYS = ("outer_diameter", "wall_thickness", "diaphragm_thickness", "hub_diam
             "bore_diameter", "flange_diameter", "bolt_diameter", "bolts")
 
 
-def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator_body=False):
+def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator_body=False,
+          dxf_polyline=False, check_interference=False):
     """Build the drive of a design dict (the JSON contract) and write its files into
     ``out`` (atomically: a failed build leaves an existing folder as it was).
     ``cad`` holds the CAD-only keys (CAD_KEYS). Returns the paths written."""
@@ -43,6 +46,7 @@ def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator
         props = properties_from_design(data, cad)
         props["ShowFlexspline"] = bool(flexspline)
         props["ShowWaveGenerator"] = bool(wave_generator_body)
+        props["CheckInterference"] = bool(check_interference)
         obj = make_harmonic_drive(doc, **props)
         if not obj.Status.startswith("ok") or obj.Shape.isNull():
             raise DesignError("design", obj.Status)
@@ -65,9 +69,19 @@ def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator
                     export_stl(body.Shape, path, result.design.module)
                     written.append(path)
             written += list(files.write_envelope_outputs(result, tmp).values())
-            written += list(profile_export.export(result, tmp, obj.Shape.BoundBox.XMax).values())
-        print(f"circular spline: {len(obj.Shape.Faces)} faces, volume {obj.Shape.Volume:.3f} mm^3, "
+            from ..report import plots
+            plots.envelope_figures(result, tmp)
+            written += [os.path.join(tmp, n) for n in ("envelope.png", "fit_deviation.png", "sections.png")
+                        if os.path.exists(os.path.join(tmp, n))]
+            written += list(profile_export.export(result, tmp, obj.Shape.BoundBox.XMax, dxf_polyline).values())
+        print(f"circular spline: {len(obj.Shape.Faces)} faces, volume {obj.CircularSplineVolume:.3f} mm^3, "
               f"valid {obj.Shape.isValid()}")
+        if flexspline:
+            fs = doc.getObject(obj.FlexsplineBody).Shape
+            print(f"flexspline ({result.design.body_type}): {len(fs.Faces)} faces, volume "
+                  f"{obj.FlexsplineVolume:.3f} mm^3, valid {fs.isValid()}")
+        if check_interference:
+            print(f"interference of the solids: {obj.InterferenceAt}")
         print("wrote " + ", ".join(os.path.basename(p) for p in written) + f" in {staging.out}")
     finally:
         App.closeDocument(doc.Name)

@@ -1,8 +1,12 @@
 """The circular spline's toothed bore as drawing exchange files (no FreeCAD needed).
 
-The bore is the tooth space of ``profile.csv`` patterned Z_R times about the axis
-(clockwise, as the engine's polar angle), closed; the outer diameter is a circle.
-- DXF (R12, ASCII, millimetres): one closed POLYLINE of the bore, one CIRCLE.
+The bore is the tooth space patterned Z_R times about the axis (clockwise, as the
+engine's polar angle), closed; the outer diameter is a circle.
+- DXF (R2010 through ezdxf, millimetres): the exact curves, tooth space by tooth
+  space: each fitted flank a SPLINE entity from the fit's own poles, knots and degree,
+  each tip arc an ARC, all on layer BORE; the outer circle a CIRCLE on layer OUTER.
+  With ``polyline=True`` (CLI ``build --dxf-polyline``) also bore_polyline.dxf: the
+  former R12 file, one closed POLYLINE of the bore within CHORD.
 - SVG: the same, in mm, y up (a transform flips SVG's y axis).
 - CSV: ``x,y`` of the closed bore polyline.
 """
@@ -47,7 +51,37 @@ def bore_points(profile, z_circular):
     return np.vstack(rings)
 
 
-def write_dxf(path, bore, outer_radius=None):
+def write_dxf(path, pieces, z_circular, outer_radius=None):
+    """The bore's exact curves as SPLINE and ARC entities on layer BORE (see the module)."""
+    import ezdxf
+
+    from ..core.profile import Arc
+
+    doc = ezdxf.new("R2010", units=ezdxf.units.MM)
+    doc.layers.add("BORE", color=7)
+    doc.layers.add("OUTER", color=3)
+    msp = doc.modelspace()
+    for k in range(z_circular):
+        turn = 2 * math.pi * k / z_circular  # clockwise: theta + turn
+        c, s = math.cos(turn), math.sin(turn)
+        for piece in pieces:
+            if isinstance(piece, Arc):
+                msp.add_arc((0.0, 0.0), piece.radius, 90.0 - math.degrees(piece.theta1 + turn),
+                            90.0 - math.degrees(piece.theta0 + turn), dxfattribs={"layer": "BORE"})
+            else:
+                curve = piece.curve
+                poles = np.column_stack([curve.poles[:, 0] * c + curve.poles[:, 1] * s,
+                                         -curve.poles[:, 0] * s + curve.poles[:, 1] * c])
+                msp.add_open_spline([(float(x), float(y)) for x, y in poles], degree=int(curve.degree),
+                                    knots=[float(u) for u in curve.knots], dxfattribs={"layer": "BORE"})
+    if outer_radius:
+        msp.add_circle((0.0, 0.0), outer_radius, dxfattribs={"layer": "OUTER"})
+    doc.saveas(path)
+
+
+def write_polyline_dxf(path, bore, outer_radius=None):
+    """R12 ASCII: one closed POLYLINE of the bore, one CIRCLE (for programs without
+    SPLINE support)."""
     lines = ["0", "SECTION", "2", "HEADER", "9", "$INSUNITS", "70", "4", "0", "ENDSEC",
              "0", "SECTION", "2", "ENTITIES",
              "0", "POLYLINE", "8", "BORE", "66", "1", "70", "1", "10", "0.0", "20", "0.0", "30", "0.0"]
@@ -78,13 +112,17 @@ def write_csv(path, bore):
     np.savetxt(path, np.vstack([bore, bore[:1]]), delimiter=",", header="x,y", comments="", fmt="%.9f")
 
 
-def export(result, out_dir, outer_radius=None):
-    """bore.dxf, bore.svg and bore.csv of a result; returns the paths."""
+def export(result, out_dir, outer_radius=None, polyline=False):
+    """bore.dxf, bore.svg and bore.csv of a result (and bore_polyline.dxf when asked);
+    returns the paths."""
     import os
 
     bore = bore_points(result.profile, result.design.z_circular)
     paths = {ext: os.path.join(out_dir, f"bore.{ext}") for ext in ("dxf", "svg", "csv")}
-    write_dxf(paths["dxf"], bore, outer_radius)
+    write_dxf(paths["dxf"], result.pieces, result.design.z_circular, outer_radius)
+    if polyline:
+        paths["polyline_dxf"] = os.path.join(out_dir, "bore_polyline.dxf")
+        write_polyline_dxf(paths["polyline_dxf"], bore, outer_radius)
     write_svg(paths["svg"], bore, outer_radius)
     write_csv(paths["csv"], bore)
     return paths

@@ -140,3 +140,29 @@ def test_cup_drive_in_the_feature_and_its_interference(doc):
                                lambda o: tooth(result.design, o), 0.0)
     assert found.volume > 10 * interference.tolerance(result.design)
     assert 0 <= found.where[2] <= drive.FaceWidth.Value + 1e-9
+
+
+def test_freecad_opens_bore_dxf_as_one_object_per_layer(tmp_path):
+    """FreeCAD's own DXF importer reads the SPLINE and ARC entities; with its "group
+    layers" preference the bore is one object (plus the outer circle), and the bore's
+    bounding box is the profile's."""
+    import Import
+    from freecad_harmonic.report import profile_export
+    d = Design.from_dict({"z_flex": 60, "z_circular": 62, "module": 0.5})
+    r = run_design(d)
+    paths = profile_export.export(r, str(tmp_path), outer_radius=20.0)
+    params = App.ParamGet("User parameter:BaseApp/Preferences/Mod/Draft")
+    before = params.GetBool("groupLayers", False)
+    params.SetBool("groupLayers", True)
+    doc = App.newDocument("dxf")
+    try:
+        Import.readDXF(paths["dxf"], doc.Name)
+        doc.recompute()
+        assert 1 <= len(doc.Objects) <= 3
+        bore = max(doc.Objects, key=lambda o: len(o.Shape.Edges))
+        assert len(bore.Shape.Edges) == d.z_circular * len(r.pieces)
+        for x, y in r.profile[::25]:  # tooth space 0 lies on the drawing's curves
+            assert bore.Shape.distToShape(Part.Vertex(App.Vector(float(x), float(y), 0)))[0] < 1e-5
+    finally:
+        params.SetBool("groupLayers", before)
+        App.closeDocument(doc.Name)
