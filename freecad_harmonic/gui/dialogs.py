@@ -432,7 +432,7 @@ def export_to(obj, path):
     result = obj.Proxy.result(obj)
     bore = profile_export.bore_points(result.profile, result.design.z_circular)
     if ext == ".dxf":
-        profile_export.write_dxf(path, bore, obj.Shape.BoundBox.XMax)
+        profile_export.write_dxf(path, result.pieces, result.design.z_circular, obj.Shape.BoundBox.XMax)
     elif ext == ".svg":
         profile_export.write_svg(path, bore, obj.Shape.BoundBox.XMax)
     elif ext == ".csv":

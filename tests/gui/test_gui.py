@@ -1,4 +1,5 @@
-"""The workbench in a real FreeCAD window under Xvfb (FreeCAD 0.20 on the host).
+"""The workbench in a real FreeCAD window under Xvfb (FreeCAD 0.20 on the host,
+FreeCAD 1.0 in the Debian 13 chroot).
 
 One FreeCAD session (gui_session.py) activates the workbench, runs every command,
 edits through the task panel (omega* = 1.2, accept, undo), enters a bad value, runs ten
@@ -43,10 +44,16 @@ def non_background(path):
     return float(np.mean(np.any(np.abs(img - img[0, 0]) > 0.1, axis=-1)))
 
 
+#: lines FreeCAD itself writes into the Report view on a first start (not the workbench's)
+FREECAD_OWN = ("Migrating Start Workbench to Start command",)
+
+
 def test_no_python_exception_and_a_clean_report_view(session):
     assert session["errors"] == []
     assert "Traceback" not in session["_log"]
-    assert session["report_view"].strip() == ""
+    lines = [ln for ln in session["report_view"].splitlines() if ln.strip()
+             and not any(own in ln for own in FREECAD_OWN)]
+    assert lines == []
 
 
 def test_every_command_is_there_and_runs(session):
