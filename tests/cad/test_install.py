@@ -102,3 +102,33 @@ def test_package_xml_is_complete_for_freecads_own_reader():
     assert os.path.isfile(os.path.join(ROOT, wb.Icon)) and os.path.isfile(os.path.join(ROOT, md.Icon))
     depends = {d["package"] for d in md.Depend}
     assert {"numpy", "scipy", "matplotlib", "shapely", "ezdxf"} <= depends
+
+
+@pytest.mark.skipif(shutil.which("freecadcmd") is None or shutil.which("git") is None
+                    or not os.path.isdir(os.path.join(ROOT, ".git")), reason="needs freecadcmd, git and a git checkout")
+def test_addon_manager_style_clone_is_found_and_started(tmp_path):
+    """The Addon Manager's way: a git clone of the repository as Mod/HarmonicDrive.
+    freecadcmd then runs the clone's Init.py (the restore observer is registered),
+    imports the package from the clone, and FreeCAD's metadata class reads its
+    package.xml with the workbench and an icon that exists."""
+    mod = tmp_path / ".local" / "share" / "FreeCAD" / "Mod"
+    mod.mkdir(parents=True)
+    clone = mod / "HarmonicDrive"
+    subprocess.run(["git", "clone", "-q", ROOT, str(clone)], check=True, timeout=120)
+    script = tmp_path / "probe.py"
+    script.write_text(
+        "import os, FreeCAD\n"
+        "import freecad_harmonic\n"
+        "from freecad_harmonic.cad import restore\n"
+        "root = os.path.dirname(os.path.dirname(freecad_harmonic.__file__))\n"
+        "md = FreeCAD.Metadata(os.path.join(root, 'package.xml'))\n"
+        "wb = md.Content['workbench'][0]\n"
+        "print('CLONE', root, 'OBSERVER', bool(restore._OBSERVER), 'WB', wb.Classname,\n"
+        "      'ICON', os.path.isfile(os.path.join(root, wb.Icon)))\n")
+    env = dict(os.environ, HOME=str(tmp_path))
+    env.pop("PYTHONPATH", None)
+    proc = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, env=env, timeout=300,
+                          cwd=str(tmp_path))
+    out = proc.stdout + proc.stderr
+    assert f"CLONE {clone}" in out and "OBSERVER True" in out, out[-2000:]
+    assert "WB HarmonicDriveWorkbench ICON True" in out
