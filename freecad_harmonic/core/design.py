@@ -67,15 +67,15 @@ PARAMS = [
           kind=str, choices=("polar", "cartesian")),
     Param("face_width", 10.0, "mm", "face width b of the teeth (axial length of the tooth ring)", low=0.0,
           low_open=True, high=5000.0),
-    Param("body_type", "ring", "", "flexspline body: ring (tooth ring on its rim, deformed the same along "
-          "the face width), cup or hat (wall closed by a diaphragm: the deformation grows along the face width, "
-          "coning)", kind=str, choices=("ring", "cup", "hat")),
-    Param("body_length", 0.0, "mm", "cup or hat: axial length L from the diaphragm to the open end "
-          "(0: 0.8 d, d = m Z_F)", low=0.0, high=50000.0),
+    Param("body_type", "ring", "", "flexspline body type; ring: the tooth ring on its rim, deformed the same "
+          "along the face width; cup or hat: a wall closed by a diaphragm, the deformation grows along the face "
+          "width (coning)", kind=str, choices=("ring", "cup", "hat")),
+    Param("body_length", 0.0, "mm", "body length L from the diaphragm to the open end (cup or hat; 0: 0.8 d, "
+          "d = m Z_F)", low=0.0, high=50000.0),
     Param("sections", 1, "1", "sections across the face width at which the mesh is computed (cup or hat: "
           "3 or more show the coning: rear, middle, front)", kind=int, low=1, high=41),
-    Param("relief", "sections", "", "cup or hat: longitudinal modification of the flexspline tooth when coning "
-          "makes a section interfere (sections: each section thinned just enough to clear, linear between them; "
+    Param("relief", "sections", "", "longitudinal relief of the flexspline tooth when coning makes a section "
+          "interfere (cup or hat; sections: each section thinned just enough to clear, linear between them; "
           "linear: thinned by c |z - z_g| / b; none: refuse)", kind=str, choices=("sections", "linear", "none")),
     Param("generating_section", -1, "1", "the section whose envelope cuts the circular spline (0 = rear, "
           "sections - 1 = front; -1: the first that no other section penetrates, found by the engine)",

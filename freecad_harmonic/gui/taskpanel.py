@@ -47,7 +47,9 @@ class HarmonicDriveTaskPanel:
                 layout = groups[group].layout()
             widget = self._widget(param, property_value(obj, name))
             widget.setToolTip(f"{param.doc} ({param.range_text()})")
-            layout.addRow(path[-1] if path[0] == "tooth" else name, widget)
+            row = QtGui.QLabel(param.label())  # words and unit; the tooltip has the whole rule
+            row.setToolTip(f"{name}: {param.doc} ({param.range_text()})")
+            layout.addRow(row, widget)
             self.fields[name] = (widget, param, path)
         tbox = QtGui.QGroupBox("Tooth")
         tl = QtGui.QVBoxLayout(tbox)

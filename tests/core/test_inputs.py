@@ -167,3 +167,17 @@ def test_a_sweep_keeps_going_past_a_refused_value(tmp_path):
     assert rows[1]["verdict"] == "fails" and rows[1]["figures"] is None
     assert [f["name"] for f in rows[1]["findings"]] == ["no_mesh"] and "omega_star" in rows[1]["reason"]
     assert (tmp_path / "s" / "study.png").stat().st_size > 10000
+
+
+def test_every_parameter_has_a_label_in_words():
+    """Task-panel labels: words with the unit, distinct within a tooth form and the
+    design, never a bare symbol."""
+    from freecad_harmonic.core.design import PARAMS
+    from freecad_harmonic.core.teeth import FORMS
+    for params in [PARAMS] + [m.PARAMS for m in FORMS.values()]:
+        labels = [p.label() for p in params]
+        assert len(set(labels)) == len(labels), labels
+        for p, label in zip(params, labels):
+            assert len(label.split()) >= 2 and label[0].isupper(), (p.key, label)
+            if p.unit == "mm":
+                assert label.endswith("[mm]")
