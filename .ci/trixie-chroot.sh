@@ -4,7 +4,7 @@
 set -euo pipefail
 ROOT=${FH_TRIXIE_ROOT:-/var/cache/freecad-harmonic/trixie}
 # the Python packages the tests need inside the chroot (added to a chroot built before)
-PKGS="freecad xvfb xauth freecad-python3 python3-scipy python3-pytest python3-hypothesis python3-matplotlib python3-shapely python3-ezdxf python3-dask python3-distributed"
+PKGS="freecad xvfb xauth git freecad-python3 python3-scipy python3-pytest python3-hypothesis python3-matplotlib python3-shapely python3-ezdxf python3-dask python3-distributed"
 if [ -f "$ROOT/.freecad-harmonic-ready" ]; then
   missing=$(chroot "$ROOT" /bin/sh -c "for p in $PKGS; do dpkg -s \$p >/dev/null 2>&1 || echo \$p; done" | tr "\n" " ")
   if [ -n "$missing" ]; then
