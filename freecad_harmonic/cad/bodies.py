@@ -53,10 +53,6 @@ def _points_curve(points):
     return spline
 
 
-def _vec(p):
-    return App.Vector(float(p[0]), float(p[1]), 0.0)
-
-
 def default_rim(design):
     """Rim thickness below the tooth roots: 0.01 m Z_F (Liu et al.'s s), mm."""
     return 0.01 * design.module * design.z_flex
@@ -71,45 +67,47 @@ def default_bearing(design):
 RIM_POINTS = 4
 
 
-def flexspline_sectors(design, wg, outline, curve, rim=0.0, progress=0.0, deformed=True, inner=None):
-    """Cross-section of the flexspline tooth ring as sectors for shapes.sector_prism.
-
-    Tooth k (fitted outline ``curve``, placed by the envelope's kinematics) is one
-    exact B-spline with the halves of the straight root lines to its neighbours; the
-    sector boundaries run from the middle of each root line down to the rim curve at
-    half a pitch past the tooth, where ``rim`` (mm) below the lowest outline point the
-    rim follows the deformed neutral layer (or at ``inner`` mm from the neutral
-    layer, negative inside, when given)."""
-    rim = rim or default_rim(design)
+def tooth_curves(design, wg, curve, progress=0.0, deformed=True):
+    """Per flexspline tooth k one exact B-spline: the fitted outline ``curve`` placed by
+    the envelope's kinematics, with the halves of the straight root lines to its
+    neighbours (the middles of those lines bound the sectors)."""
     z = design.z_flex
-    placed = tooth_poses(design, wg, progress, deformed)
-    px, py = place_points(curve.poles, placed)
+    px, py = place_points(curve.poles, tooth_poses(design, wg, progress, deformed))
     teeth = [bspline(curve._replace(poles=np.column_stack([px[k], py[k]]))) for k in range(z)]
     mids = [(teeth[k].EndPoint + teeth[(k + 1) % z].StartPoint) * 0.5 for k in range(z)]
-    offset = outline[:, 1].min() - rim if inner is None else inner
+    return [shapes.joined([Part.LineSegment(mids[k - 1], teeth[k].StartPoint), teeth[k],
+                           Part.LineSegment(teeth[k].EndPoint, mids[k])]) for k in range(z)]
+
+
+def rim_curves(design, wg, offset, progress=0.0, deformed=True):
+    """Per tooth k the curve at ``offset`` mm from the neutral layer (negative
+    inside) from half a pitch before the tooth to half a pitch after, interpolated
+    through RIM_POINTS + 1 points on the tooth frames there."""
+    z = design.z_flex
     rim_x, rim_y = [], []
-    for f in np.linspace(-0.5, 0.5, RIM_POINTS + 1):  # from half a pitch before each tooth to half after
+    for f in np.linspace(-0.5, 0.5, RIM_POINTS + 1):
         x, y = place_points(np.array([[0.0, offset]]), tooth_poses(design, wg, progress, deformed,
                                                                     2 * np.pi * f / z))
         rim_x.append(x[:, 0])
         rim_y.append(y[:, 0])
     rim_x, rim_y = np.array(rim_x).T, np.array(rim_y).T  # (Z_F, RIM_POINTS + 1)
-    sectors = []
-    for run in shapes.chunks(z):
-        outer = []
-        for k in run:
-            outer.append(shapes.joined([Part.LineSegment(mids[k - 1], teeth[k].StartPoint), teeth[k],
-                                        Part.LineSegment(teeth[k].EndPoint, mids[k])]))
-        pts = [np.column_stack([rim_x[k], rim_y[k]]) for k in run]
-        pts = np.vstack([pts[0]] + [p[1:] for p in pts[1:]])
-        sectors.append((outer, [_points_curve(pts)], (mids[run[0] - 1], mids[run[-1]])))
-    return sectors
+    return [_points_curve(np.column_stack([rim_x[k], rim_y[k]])) for k in range(z)]
+
+
+def flexspline_sectors(design, wg, outline, curve, rim=0.0, progress=0.0, deformed=True):
+    """Cross-section of the flexspline tooth ring as sectors for shapes.sector_prism,
+    one tooth each (shapes.SECTOR): the tooth's curve (:func:`tooth_curves`) over the
+    rim curve ``rim`` (mm) below the lowest outline point, where the rim follows the
+    deformed neutral layer (:func:`rim_curves`)."""
+    rim = rim or default_rim(design)
+    teeth = tooth_curves(design, wg, curve, progress, deformed)
+    rims = rim_curves(design, wg, outline[:, 1].min() - rim, progress, deformed)
+    return [([t], [r]) for t, r in zip(teeth, rims)]
 
 
 def flexspline(design, wg, outline, curve, width, rim=0.0, progress=0.0, deformed=True):
     """Solid flexspline tooth ring on its rim (one solid, one face per tooth)."""
-    sectors = flexspline_sectors(design, wg, outline, curve, rim, progress, deformed)
-    return shapes.sector_prism([s[:2] for s in sectors], width)
+    return shapes.sector_prism(flexspline_sectors(design, wg, outline, curve, rim, progress, deformed), width)
 
 
 def _ring_sectors(points, inner_radius, count=4):

@@ -79,15 +79,6 @@ def _arcs(radius, count, z, shift=0.5):
     return out
 
 
-def _lift(curves, z):
-    out = []
-    for c in curves:
-        e = c.toShape() if not isinstance(c, Part.Shape) else c.copy()
-        e.translate(App.Vector(0, 0, z))
-        out.append(e)
-    return out
-
-
 def _planar(z, outer, holes=()):
     """Planar face at height z: outer boundary (edges in order) and hole wires."""
     wire = Part.Wire(outer) if not isinstance(outer, Part.Wire) else outer
@@ -102,12 +93,6 @@ def _planar(z, outer, holes=()):
     return Part.Face(Part.Plane(App.Vector(0, 0, z), App.Vector(0, 0, 1)), [wire] + inner)
 
 
-def _sector_face(z, outer, inner):
-    a0, a1 = shapes._chain_ends([outer])
-    b0, b1 = shapes._chain_ends([inner])
-    return _planar(z, [outer, shapes._line(a1, b1), inner, shapes._line(b0, a0)])
-
-
 def _circle(radius, z, centre=(0.0, 0.0)):
     return Part.Circle(App.Vector(centre[0], centre[1], z), App.Vector(0, 0, 1), radius).toShape()
 
@@ -117,16 +102,14 @@ def _holes(radius, count, bolt_radius, z):
     return [Part.Wire(_circle(radius, z, (bolt_radius * np.sin(a), bolt_radius * np.cos(a)))) for a in angles]
 
 
-def _level(design, result, zeta, omega, delta, tooth_curve, bore, wall, deformed, progress, rim):
+def _level(design, result, zeta, omega, delta, tooth_curve, bore, wall, deformed, progress):
     """One tooth-ring level at zeta: per tooth (tooth curve, bore piece, wall-outer
     piece), lifted to zeta."""
-    outline = coning.thinned(result.outline, delta)
     wg = _wg(design, omega)
-    curve = tooth_curve(outline)
-    teeth = bodies.flexspline_sectors(design, wg, outline, curve, rim, progress, deformed, inner=bore)
-    outer = bodies.flexspline_sectors(design, wg, outline, curve, rim, progress, deformed, inner=bore + wall)
-    return ([_lift(s[0], zeta)[0] for s in teeth], [_lift(s[1], zeta)[0] for s in teeth],
-            [_lift(s[1], zeta)[0] for s in outer])
+    curve = tooth_curve(coning.thinned(result.outline, delta))
+    return (shapes.lifted(bodies.tooth_curves(design, wg, curve, progress, deformed), zeta),
+            shapes.lifted(bodies.rim_curves(design, wg, bore, progress, deformed), zeta),
+            shapes.lifted(bodies.rim_curves(design, wg, bore + wall, progress, deformed), zeta))
 
 
 def flexspline_body(design, result, rows, tooth_curve, rim=0.0, progress=0.0, deformed=True, dims=None):
@@ -142,14 +125,15 @@ def flexspline_body(design, result, rows, tooth_curve, rim=0.0, progress=0.0, de
     wall = dims.wall_thickness
     r_i, r_o = design.r_m + bore, design.r_m + bore + wall
     t_d = dims.diaphragm_thickness
-    levels = [_level(design, result, zeta, omega, delta, tooth_curve, bore, wall, deformed, progress, rim)
-              for zeta, omega, delta in _levels(design, result, rows)]
-    zetas = [lv[0] for lv in _levels(design, result, rows)]
+    stations = _levels(design, result, rows)
+    zetas = [zeta for zeta, _, _ in stations]
+    levels = [_level(design, result, zeta, omega, delta, tooth_curve, bore, wall, deformed, progress)
+              for zeta, omega, delta in stations]
     faces = []
     teeth_top, bore_top, _ = levels[-1]
     teeth_rear, bore_rear, wall_rear = levels[0]
-    faces += [_sector_face(zetas[-1], t, b) for t, b in zip(teeth_top, bore_top)]       # open end
-    faces += [_sector_face(zetas[0], t, w) for t, w in zip(teeth_rear, wall_rear)]      # shoulder
+    faces += [shapes._cap([t], [b], zetas[-1], None)[0] for t, b in zip(teeth_top, bore_top)]    # open end
+    faces += [shapes._cap([t], [w], zetas[0], None)[0] for t, w in zip(teeth_rear, wall_rear)]   # shoulder
     for (t0, b0, _), (t1, b1, _) in zip(levels, levels[1:]):                             # teeth, bore
         faces += [Part.makeRuledSurface(a, b) for a, b in zip(t0 + b0, t1 + b1)]
     bore_0, wall_0 = _arcs(r_i, z_f, 0.0), _arcs(r_o, z_f, 0.0)                          # round at zeta = 0
@@ -165,11 +149,10 @@ def flexspline_body(design, result, rows, tooth_curve, rim=0.0, progress=0.0, de
                                                                                    dims.bolts, bolt_r, 0.0)))
         faces.append(_planar(back, wall_back, [Part.Wire(_circle(r_h, back))]))
         faces.append(_circle(r_h, bottom).extrude(App.Vector(0, 0, back - bottom)))
-        faces.append(_planar(bottom, [_circle(r_h, bottom)], [Part.Wire(_circle(r_b, bottom))]
-                             + _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, bottom)))
+        holes = _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, bottom)
+        faces.append(_planar(bottom, [_circle(r_h, bottom)], [Part.Wire(_circle(r_b, bottom))] + holes))
         faces.append(_circle(r_b, bottom).extrude(App.Vector(0, 0, -bottom)))
-        faces += [h.Edges[0].extrude(App.Vector(0, 0, -bottom))
-                  for h in _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, bottom)]
+        faces += [h.Edges[0].extrude(App.Vector(0, 0, -bottom)) for h in holes]
     else:  # hat: the diaphragm turned outward into a flange
         r_f = dims.flange_diameter / 2
         bolt_r = (r_o + r_f) / 2
@@ -178,16 +161,9 @@ def flexspline_body(design, result, rows, tooth_curve, rim=0.0, progress=0.0, de
         holes = _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, 0.0)
         faces.append(_planar(0.0, [_circle(r_f, 0.0)], [Part.Wire(wall_0)] + holes))
         faces.append(_circle(r_f, back).extrude(App.Vector(0, 0, t_d)))
-        faces.append(_planar(back, [_circle(r_f, back)], [Part.Wire(bore_back)]
-                             + _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, back)))
-        faces += [h.Edges[0].extrude(App.Vector(0, 0, t_d))
-                  for h in _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, back)]
-    shell = Part.Compound(faces)
-    shell.sewShape()
-    if shell.ShapeType != "Shell":
-        raise RuntimeError(f"the {design.body_type} body's {len(faces)} faces did not sew into one shell")
-    body = Part.Solid(shell)
-    if body.Volume < 0:
-        body = Part.Solid(shell.reversed())
+        holes = _holes(dims.bolt_diameter / 2, dims.bolts, bolt_r, back)
+        faces.append(_planar(back, [_circle(r_f, back)], [Part.Wire(bore_back)] + holes))
+        faces += [h.Edges[0].extrude(App.Vector(0, 0, t_d)) for h in holes]
+    body = shapes.sewn_solid(faces, f"the {design.body_type} body")
     body.translate(App.Vector(0, 0, design.face_width - design.length))  # zeta -> the drive's z
     return body

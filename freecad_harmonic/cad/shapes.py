@@ -82,6 +82,44 @@ def _line(a, b):
     return Part.LineSegment(a, b).toShape()
 
 
+def lifted(curves, z):
+    """Edges of curves (or copies of edges) moved to height z."""
+    out = []
+    for c in curves:
+        e = c.copy() if isinstance(c, Part.Shape) else c.toShape()
+        e.translate(App.Vector(0, 0, z))
+        out.append(e)
+    return out
+
+
+def _cap(oe, ie, z, flip):
+    """Planar sector face at height z between the outer and inner edge chains, their
+    ends joined by straight lines; ``flip`` reverses the wire (see :func:`_flip`)."""
+    a0, a1 = _chain_ends(oe)
+    b0, b1 = _chain_ends(ie)
+    wire = Part.Wire(oe + [_line(a1, b1)] + ie[::-1] + [_line(b0, a0)])
+    if flip is None:
+        flip = not _counter_clockwise(wire)
+    if flip:  # a plane's face inside a clockwise wire is its outside
+        wire.reverse()
+    return Part.Face(Part.Plane(App.Vector(0, 0, z), App.Vector(0, 0, 1)), wire), flip
+
+
+def sewn_solid(faces, what):
+    """One solid from faces that close a volume: sewn (a compound sews faster than
+    Part.Shell, which checks every face first, and shares neighbours' edges), turned
+    outward when needed (the lowest planar face must face -Z)."""
+    shell = Part.Compound(faces)
+    shell.sewShape()
+    if shell.ShapeType != "Shell":
+        raise RuntimeError(f"the {len(faces)} faces of {what} did not sew into one shell")
+    solid = Part.Solid(shell)
+    bottom = min((f for f in solid.Faces if isinstance(f.Surface, Part.Plane)), key=lambda f: f.BoundBox.ZMax)
+    if bottom.normalAt(0, 0).z > 0:  # inside out
+        solid = Part.Solid(shell.reversed())
+    return solid
+
+
 def sector_prism(sectors, width):
     """Solid prism of height ``width`` along +Z over a ring-like section given as
     sectors. Each sector is (outer, inner): two chains of Part curves running the same
@@ -95,75 +133,34 @@ def sector_prism(sectors, width):
     """
     vec = App.Vector(0, 0, width)
     faces = []
-    flip = None
+    flip = None  # the sectors run the same way round: one test serves all
     for outer, inner in sectors:
         oe = [c.toShape() for c in outer]
         ie = [c.toShape() for c in inner]
-        a0, a1 = _chain_ends(oe)
-        b0, b1 = _chain_ends(ie)
-        wire = Part.Wire(oe + [_line(a1, b1)] + ie[::-1] + [_line(b0, a0)])
-        if flip is None:  # the sectors run the same way round: one test serves all
-            flip = not _counter_clockwise(wire)
-        if flip:  # a plane's face inside a clockwise wire is its outside
-            wire.reverse()
-        cap = Part.Face(Part.Plane(), wire)
+        cap, flip = _cap(oe, ie, 0.0, flip)
         faces += [cap, cap.translated(vec)]
         faces += [e.extrude(vec) for e in oe + ie]
-    # sewing a compound is faster than Part.Shell (which checks every face first)
-    # and shares the edges of neighbouring faces
-    shell = Part.Compound(faces)
-    shell.sewShape()
-    if shell.ShapeType != "Shell":
-        raise RuntimeError(f"the {len(faces)} faces of the prism did not sew into one shell")
-    solid = Part.Solid(shell)
-    bottom = next(f for f in solid.Faces if isinstance(f.Surface, Part.Plane) and f.BoundBox.ZMax < 1e-9)
-    if bottom.normalAt(0, 0).z > 0:  # inside out
-        solid = Part.Solid(shell.reversed())
-    return solid
+    return sewn_solid(faces, "the prism")
 
 
 def sector_stack(levels, heights):
-    """Solid through sections of the same structure at several heights: ``levels[j]``
+    """Solid through sections of the same structure at rising heights: ``levels[j]``
     is a list of sectors as for :func:`sector_prism` (same number of sectors and of
     curves in each), drawn in the XY plane and lifted to z = heights[j]; consecutive
     levels are joined by ruled faces, curve by curve (the section varies linearly
     between levels), the first and last levels are closed by their sector faces."""
-    def lifted(curves, z):
-        out = []
-        for c in curves:
-            e = c.toShape()
-            e.translate(App.Vector(0, 0, z))
-            out.append(e)
-        return out
-
     faces = []
     flip = None
     for j, (level, z) in enumerate(zip(levels, heights)):
-        for outer, inner in level:
-            oe, ie = lifted(outer, z), lifted(inner, z)
-            if j in (0, len(levels) - 1):
-                a0, a1 = _chain_ends(oe)
-                b0, b1 = _chain_ends(ie)
-                wire = Part.Wire(oe + [_line(a1, b1)] + ie[::-1] + [_line(b0, a0)])
-                if flip is None:
-                    flip = not _counter_clockwise(wire)
-                if flip:
-                    wire.reverse()
-                faces.append(Part.Face(Part.Plane(App.Vector(0, 0, z), App.Vector(0, 0, 1)), wire))
+        if j in (0, len(levels) - 1):
+            for outer, inner in level:
+                cap, flip = _cap(lifted(outer, z), lifted(inner, z), z, flip)
+                faces.append(cap)
         if j:
             for (o0, i0), (o1, i1) in zip(levels[j - 1], level):
                 for c0, c1 in zip(lifted(o0 + i0, heights[j - 1]), lifted(o1 + i1, z)):
                     faces.append(Part.makeRuledSurface(c0, c1))
-    shell = Part.Compound(faces)
-    shell.sewShape()
-    if shell.ShapeType != "Shell":
-        raise RuntimeError(f"the {len(faces)} faces of the stack did not sew into one shell")
-    solid = Part.Solid(shell)
-    bottom = next(f for f in solid.Faces if isinstance(f.Surface, Part.Plane)
-                  and abs(f.BoundBox.ZMax - heights[0]) < 1e-9)
-    if (bottom.normalAt(0, 0).z > 0) == (heights[-1] > heights[0]):  # inside out
-        solid = Part.Solid(shell.reversed())
-    return solid
+    return sewn_solid(faces, "the stack")
 
 
 def _counter_clockwise(wire):
