@@ -300,6 +300,27 @@ def cmd_build(args):
     return 0
 
 
+def cmd_stress(args):
+    from .cad import headless
+    from .core.stress import PARAM as STRESS
+
+    data, cad = design_from_args(args, headless.CAD_KEYS + ("stress",))
+    settings = cad.pop("stress", None)
+    if settings is not None and not isinstance(settings, dict):
+        raise DesignError("stress", "must be an object like {\"youngs_modulus\": 210000}")
+    settings = dict(settings or {})
+    for key in STRESS:
+        value = getattr(args, "stress_" + key)
+        if value is not None:
+            settings[key] = value
+    progress = _Progress()
+    try:
+        headless.stress(data, cad, settings, args.out, progress=progress.message)
+    finally:
+        progress.end()
+    return 0
+
+
 class _Parser(argparse.ArgumentParser):
     """Argument errors in one line with a hint, not the whole usage."""
 
@@ -374,6 +395,20 @@ def parser():
     build.add_argument("--check-interference", action="store_true",
                        help="intersect the flexspline teeth with the circular-spline solid at three angles")
     build.set_defaults(func=cmd_build)
+    from .core.stress import PARAMS as STRESS_PARAMS
+
+    st = sub.add_parser("stress", help="FEM stress of the flexspline (FreeCAD FEM, Gmsh, CalculiX)",
+                        epilog=_forms_help(), formatter_class=fmt,
+                        description="Meshes the flexspline ring with Gmsh (second-order tetrahedra), loads its "
+                                    "bore with the wave generator's radial displacement and solves with "
+                                    "CalculiX. Writes DIR/report.json, DIR/stress.png, DIR/stress.FCStd (the "
+                                    "drive with its FEM analysis) and DIR/calculix/. The design file's "
+                                    "\"stress\" object holds the settings below.")
+    _add_design_options(st)
+    for p in STRESS_PARAMS:
+        st.add_argument("--" + p.key.replace("_", "-"), dest="stress_" + p.key, metavar=p.unit or "VALUE",
+                        type=p.kind, choices=p.choices, help=f"{p.doc} (default {p.default})")
+    st.set_defaults(func=cmd_stress)
     return top
 
 

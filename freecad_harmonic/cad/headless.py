@@ -96,3 +96,55 @@ def export_stl(shape, path, module):
                                   Relative=False)
     mesh.write(path)
     return mesh
+
+
+def stress(data, cad=None, settings=None, out="out", progress=None):
+    """``python3 -m freecad_harmonic stress``: the flexspline stress analysis of a
+    design dict (see :mod:`.fem`). Writes DIR/stress.FCStd (the drive and its FEM
+    analysis with CalculiX's results), DIR/report.json (the figures), DIR/stress.png,
+    and DIR/calculix/ (the Gmsh and CalculiX input and output); atomically, like build.
+    ``settings``: the "stress" dict (core.stress.PARAMS). Returns the figures."""
+    from ..core import Design, stress as core_stress
+    from ..report import files, outputs, stress_plots
+
+    cad = cad or {}
+    design = Design.from_dict(data)  # bad input fails here, before FreeCAD starts
+    settings = core_stress.StressSettings.from_dict(settings)
+    staging = outputs.Staging(out)
+    App = freecad_path.ensure()
+    from . import fem
+    from .feature import make_harmonic_drive, properties_from_design
+
+    fem.requirements()  # a missing program is one line before anything is built
+    doc = App.newDocument("HarmonicDriveStress")
+    try:
+        obj = make_harmonic_drive(doc, **properties_from_design(data, cad))
+        if not obj.Status.startswith("ok") or obj.Shape.isNull():
+            raise DesignError("design", obj.Status)
+        result = obj.Proxy.result(obj)
+        with staging as tmp:
+            work = os.path.join(tmp, "calculix")
+            analysis, figures, arrays = fem.analyse(doc, result.design, result, obj.Proxy.tooth_curve(result),
+                                                   settings, work, progress)
+            figures["design"] = design.to_dict()
+            files.write_json(os.path.join(tmp, "report.json"), figures)
+            stress_plots.stress_figure(result.design, settings, figures, arrays["points"], arrays["tensor"],
+                                       arrays["triangles"], os.path.join(tmp, "stress.png"))
+            for name in os.listdir(work):  # the big result files stay in the FCStd, not twice
+                if name.endswith((".unv", ".frd", ".12d", ".cvg", ".sta")):
+                    os.remove(os.path.join(work, name))
+            doc.saveAs(os.path.join(tmp, "stress.FCStd"))
+        vm, fat = figures["von_mises"], figures["fatigue"]
+        print(f"flexspline stress ({figures['model']} ring, {figures['mesh']} mesh, {figures['nodes']} nodes, "
+              f"{figures['timings']['total']:.1f} s): largest von Mises {vm['value']:.1f} MPa at the "
+              f"{vm['where']} ({vm['theta_deg']:.1f} deg from the major axis); fatigue safety factor "
+              f"{fat['safety_factor']:.2f} ({fat['formula']})")
+        ring = figures["ring_theory"]
+        if figures["model"] == "plain":
+            print(f"thin-ring theory: bending stress {ring['theory_beam']:.2f} MPa (E t/2 d_kappa), FEM at the "
+                  f"free end {ring['bending_edge']:.2f} MPa; {ring['theory_shell']:.2f} MPa with E/(1-nu^2), "
+                  f"FEM in the middle {ring['bending_mid']:.2f} MPa")
+        print(f"wrote report.json, stress.png, stress.FCStd, calculix/ in {staging.out}")
+    finally:
+        App.closeDocument(doc.Name)
+    return figures

@@ -1,0 +1,421 @@
+"""Flexspline stress with FreeCAD FEM: the ring meshed by Gmsh, solved by CalculiX.
+
+The analysis is made of FreeCAD FEM workbench objects the user can open and change:
+an Analysis holding the mesh (a Gmsh mesh object of the model solid, second-order
+tetrahedra), the material, the CalculiX solver and, after the run, CalculiX's result
+object. The model and its load (see :mod:`freecad_harmonic.core.stress` for the
+formulas):
+
+- the undeformed flexspline ring (toothed, or plain for the thin-ring check); by the
+  symmetry of the two-wave load a quarter ring (0 <= theta <= 90 deg, between the
+  major and the minor axis) when the tooth is symmetric and Z_F even, else the whole
+  ring; always half the face width (z = 0 is the middle plane, z = b / 2 the free end);
+- symmetry planes x = 0, y = 0 and z = 0 held normal to themselves;
+- the bore moved radially by the wave generator's w(theta) in a cylindrical system
+  (CalculiX *TRANSFORM); that load is the "WaveGeneratorLoad" object of the analysis
+  and is written into CalculiX's input by :func:`solve` (FreeCAD's own writer has no
+  displacement that varies along a face), so re-run the analysis with the Harmonic
+  Drive's stress command, not the solver's own button.
+
+Mesh: the cross-section is meshed in its plane with size h = min(0.5 m, t / 4)
+(coarse: min(m, t / 2)), finer where the outline curves (tooth roots and tips, 16
+elements per full turn of the boundary); that triangle mesh is swept along the face
+width in 6 (coarse: 3) layers, denser towards the free end, and every prism split into
+tetrahedra. Sweeping is what keeps a 200-tooth ring solvable in a minute: the
+stresses vary slowly along the face width and fast across the tooth roots.
+"""
+import contextlib
+import io
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+import FreeCAD as App
+import Part
+
+from ..core import stress
+from ..core.errors import DesignError
+from . import bodies, shapes
+
+
+class Cancelled(Exception):
+    """The user cancelled the analysis."""
+
+
+#: what is missing, and how to get it (Debian names)
+INSTALL = {
+    "FEM": "FreeCAD's FEM workbench (apt-get install freecad)",
+    "gmsh": "Gmsh (apt-get install gmsh, or set its path in FEM preferences > Gmsh)",
+    "ccx": "CalculiX (apt-get install calculix-ccx, or set its path in FEM preferences > CalculiX)",
+}
+
+
+def _binary(name, pref_group, pref_key):
+    path = App.ParamGet(f"User parameter:BaseApp/Preferences/Mod/Fem/{pref_group}").GetString(pref_key, "")
+    if path and os.path.isfile(path) and os.access(path, os.X_OK):
+        return path
+    return shutil.which(name)
+
+
+def requirements():
+    """(gmsh, ccx) executables; raises DesignError (one line: what is missing and how
+    to install it) when FEM, Gmsh or CalculiX is not on this machine."""
+    for sub in (("Mod", "Fem"), ("Ext",)):  # library use: freecadcmd adds them itself
+        path = os.path.join(App.getResourceDir(), *sub)
+        if os.path.isdir(path) and path not in sys.path:
+            sys.path.append(path)
+    try:
+        import Fem  # noqa: F401
+        import ObjectsFem  # noqa: F401
+        from femtools import ccxtools  # noqa: F401
+    except ImportError:
+        raise DesignError("stress", f"the FEM analysis needs {INSTALL['FEM']}") from None
+    gmsh = _binary("gmsh", "Gmsh", "gmshBinaryPath")
+    if not gmsh:
+        raise DesignError("stress", f"the FEM analysis needs {INSTALL['gmsh']}")
+    ccx = _binary("ccx", "Ccx", "ccxBinaryPath")
+    if not ccx:
+        raise DesignError("stress", f"the FEM analysis needs {INSTALL['ccx']}")
+    return gmsh, ccx
+
+
+def symmetric_tooth(outline, module):
+    """True if the tooth outline (ordered across the tooth) is its own mirror image
+    in the tooth axis within 1e-6 m."""
+    mirrored = outline[::-1] * [-1.0, 1.0]
+    return bool(np.max(np.abs(mirrored - outline)) <= 1e-6 * module)
+
+
+def cross_section(design, result, curve, settings):
+    """The analysed cross-section as planar faces sharing their edges (a sewn shell),
+    turned so that the major axis (+Y) meets a tooth space's middle, with its
+    :class:`~freecad_harmonic.core.stress.Geometry` and whether it is a quarter ring."""
+    z = design.z_flex
+    rim = bodies.default_rim(design)
+    quarter = settings.model == "plain" or (z % 2 == 0 and symmetric_tooth(result.outline, design.module))
+    half = design.face_width / 2
+    if settings.model == "plain":
+        t = settings.wall or rim
+        inner, outer = design.r_m - t / 2, design.r_m + t / 2
+        ring = Part.Face(Part.Wire(Part.makeCircle(outer))).cut(Part.Face(Part.Wire(Part.makeCircle(inner))))
+        faces = ring.common(Part.makeBox(2 * outer, 2 * outer, 1, App.Vector(0, 0, -0.5))).Faces
+        return _shell(faces), stress.Geometry(inner, outer, outer, half, 2 * math.pi / z), True
+    wg = None  # undeformed: the ring as made
+    sectors = bodies.flexspline_sectors(design, wg, result.outline, curve, deformed=False)
+    faces, flip = [], None
+    count = z // 4 + 1 if quarter else z
+    for outer, inner in sectors[:count]:
+        cap, flip = shapes._cap([c.toShape() for c in outer], [c.toShape() for c in inner], 0.0, flip)
+        faces.append(cap)
+    section = Part.Compound(faces)
+    section.rotate(App.Vector(0, 0, 0), App.Vector(0, 0, 1), -180.0 / z)  # a space's middle on +Y
+    if quarter:
+        big = 2 * (design.r_m + 4 * design.module)
+        section = section.common(Part.makeBox(big, big, 1, App.Vector(0, 0, -0.5)))
+    root = design.r_m + result.outline[:, 1].min()
+    tip = design.r_m + result.outline[:, 1].max()
+    return _shell(section.Faces), stress.Geometry(root - rim, root, tip, half, 2 * math.pi / z), quarter
+
+
+def _shell(faces):
+    shell = Part.Compound(faces)
+    shell.sewShape()
+    return shell
+
+
+def model_solid(section, half_width):
+    """The model as a solid (compound of the swept faces) for the mesh object."""
+    vec = App.Vector(0, 0, half_width)
+    return Part.Compound([f.extrude(vec) for f in section.Faces])
+
+
+def _run(command, cwd, what, poll=None):
+    """Run an external program, calling ``poll()`` every 0.1 s so that a GUI stays
+    live; when poll raises (Cancelled), the program is killed first. Returns its
+    output; raises DesignError (its last line) when it fails."""
+    env = dict(os.environ, OMP_NUM_THREADS=str(os.cpu_count() or 1))
+    with open(os.path.join(cwd, f"{what}.log"), "w") as log:
+        proc = subprocess.Popen(command, cwd=cwd, stdout=log, stderr=subprocess.STDOUT, env=env)
+        while proc.poll() is None:
+            try:
+                if poll is not None:
+                    poll()
+            except BaseException:
+                proc.kill()
+                proc.wait()
+                raise
+            time.sleep(0.1)
+    with open(os.path.join(cwd, f"{what}.log")) as log:
+        text = log.read()
+    if proc.returncode:
+        last = [line for line in text.splitlines() if line.strip()][-1:] or ["(no output)"]
+        raise DesignError("stress", f"{what} failed (exit {proc.returncode}): {last[0].strip()}")
+    return text
+
+
+def mesh(section, geometry, design, settings, workdir, gmsh, poll=None):
+    """Second-order tetrahedra of the swept cross-section by Gmsh, as a Fem.FemMesh;
+    also returns the element size h (mm)."""
+    import Fem
+
+    brep = os.path.join(workdir, "section.brep")
+    section.exportBrep(brep)
+    spec = stress.MESHES[settings.mesh]
+    h = stress.element_size(design, settings, geometry.root - geometry.bore)
+    n = spec["layers"]
+    first = n // 2
+    geo = f"""// Flexspline cross-section swept along half the face width (freecad-harmonic)
+SetFactory("OpenCASCADE");
+Merge "section.brep";
+General.NumThreads = {os.cpu_count() or 1};
+Mesh.MeshSizeMax = {h!r};
+Mesh.MeshSizeMin = {h / 8!r};
+Mesh.MeshSizeFromCurvature = 16;
+Mesh.ElementOrder = 2;
+Mesh.SecondOrderLinear = 1;
+Extrude {{0, 0, {geometry.half_width!r}}} {{ Surface{{:}}; Layers{{ {{{first}, {n - first}}}, {{0.6, 1}} }}; }}
+Physical Volume("Flexspline") = Volume{{:}};
+Mesh 3;
+Mesh.Format = 2;
+Save "mesh.unv";
+"""
+    with open(os.path.join(workdir, "mesh.geo"), "w") as f:
+        f.write(geo)
+    _run([gmsh, "mesh.geo", "-0"], workdir, "gmsh", poll)
+    femmesh = Fem.read(os.path.join(workdir, "mesh.unv"))
+    if femmesh.VolumeCount == 0:
+        raise DesignError("stress", "Gmsh made no volume elements of the flexspline cross-section")
+    return femmesh, h
+
+
+def _solver(doc):
+    import ObjectsFem
+
+    make = getattr(ObjectsFem, "makeSolverCalculiXCcxTools", None) or ObjectsFem.makeSolverCalculixCcxTools
+    return make(doc, "StressSolver")
+
+
+def material_card(settings):
+    return {"Name": "Flexspline steel", "YoungsModulus": f"{settings.youngs_modulus} MPa",
+            "PoissonRatio": str(settings.poisson_ratio), "Density": "7850 kg/m^3",
+            "UltimateTensileStrength": f"{settings.ultimate_strength} MPa"}
+
+
+def _load_object(doc, design, settings, geometry, quarter):
+    obj = doc.addObject("App::FeaturePython", "WaveGeneratorLoad")
+    for name, kind, doc_text in (
+            ("Law", "App::PropertyString", "radial displacement of the bore, u_r = w(theta)"),
+            ("MaxDisplacement", "App::PropertyLength", "w0 = omega* m: w at the major axis"),
+            ("Symmetry", "App::PropertyString", "the modelled part of the ring and its symmetry planes"),
+            ("Note", "App::PropertyString", "how this load reaches CalculiX")):
+        obj.addProperty(kind, name, "Wave generator", doc_text)
+        obj.setEditorMode(name, 1)
+    obj.Law = (f"u_r = rho(theta) - r_m of the {design.wave_generator} wave generator"
+               f" (r_m = {design.r_m:g} mm), tangential and axial free")
+    obj.MaxDisplacement = design.w0
+    obj.Symmetry = ("quarter ring 0..90 deg, planes x = 0, y = 0, z = 0" if quarter
+                    else "whole ring, plane z = 0; one bore node held tangentially at theta = 0")
+    obj.Note = "written into the CalculiX input by the Harmonic Drive's stress command"
+    return obj
+
+
+def _boundary(femmesh, geometry, design, quarter):
+    """(model lines, step lines) of CalculiX input: the bore's radial displacement in
+    a cylindrical system and the symmetry planes."""
+    nodes = femmesh.Nodes  # a new dict on every access: read it once
+    ids = np.array(sorted(nodes))
+    xyz = np.array([tuple(nodes[i]) for i in ids])
+    r = np.hypot(xyz[:, 0], xyz[:, 1])
+    tol = 1e-6 * max(design.module, geometry.bore)
+    bore = r <= geometry.bore + tol
+    if not np.any(bore):
+        raise DesignError("stress", "no mesh node lies on the bore: the mesh does not follow the section")
+    theta = np.arctan2(xyz[:, 0], xyz[:, 1])
+    w = stress.bore_displacement(design, theta)
+    on_x0 = np.abs(xyz[:, 0]) <= tol
+    on_y0 = np.abs(xyz[:, 1]) <= tol
+    on_z0 = np.abs(xyz[:, 2]) <= tol
+    model = ["** wave generator: the bore in a cylindrical system (1 radial, 2 tangential, 3 axial)",
+             "*NSET, NSET=WGBORE"] + [f"{i}," for i in ids[bore]] + [
+             "*TRANSFORM, NSET=WGBORE, TYPE=C", "0., 0., 0., 0., 0., 1."]
+    step = ["** wave generator: radial displacement w(theta) of the bore", "*BOUNDARY"]
+    step += [f"{i}, 1, 1, {wi:.12e}" for i, wi in zip(ids[bore], w[bore])]
+    if quarter:
+        # on the bore, x = 0 and y = 0 are tangential planes: hold dof 2 there
+        step += [f"{i}, 2, 2, 0." for i in ids[bore & (on_x0 | on_y0)]]
+        step += [f"{i}, 1, 1, 0." for i in ids[~bore & on_x0]]
+        step += [f"{i}, 2, 2, 0." for i in ids[~bore & on_y0]]
+    else:
+        k = np.flatnonzero(bore)[np.argmin(np.abs(theta[bore]) + np.abs(xyz[bore, 2]))]
+        step.append(f"{ids[k]}, 2, 2, 0.")
+    step += [f"{i}, 3, 3, 0." for i in ids[on_z0]]
+    return model, step, ids, xyz
+
+
+def _inject(path, model, step):
+    """Put the wave generator's lines into FreeCAD's CalculiX input: the node set and
+    transform before the step, the boundary lines at the step's end."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    first_step = next(i for i, line in enumerate(lines) if line.upper().startswith("*STEP"))
+    end_step = max(i for i, line in enumerate(lines) if line.upper().startswith("*END STEP"))
+    lines = lines[:first_step] + model + lines[first_step:end_step] + step + lines[end_step:]
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def read_frd_stress(path):
+    """Nodal stresses of CalculiX's .frd (ASCII): node ids (n,) and tensors (n, 6) in
+    the order xx, yy, zz, xy, yz, zx (MPa). Read here with numpy, column by column,
+    because only the figures need them (FreeCAD's importer builds its result object
+    beside)."""
+    ids, rows = [], []
+    with open(path) as f:
+        inside = False
+        for line in f:
+            if line.startswith(" -4  STRESS"):
+                inside = True
+                continue
+            if inside:
+                if line.startswith(" -3"):
+                    break
+                if line.startswith(" -1"):
+                    ids.append(int(line[3:13]))
+                    rows.append([float(line[13 + 12 * k:25 + 12 * k]) for k in range(6)])
+    if not ids:
+        raise DesignError("stress", "CalculiX wrote no stresses")
+    return np.array(ids), np.array(rows)
+
+
+def mid_plane_triangles(inp_path, ids, xyz):
+    """Corner-node triangles (indices into ``ids``) of the tetrahedra's faces that lie
+    in the plane z = 0, read from the C3D10 elements of the CalculiX input."""
+    rows = []
+    with open(inp_path) as f:
+        inside = False
+        for line in f:
+            if line.startswith("*"):
+                inside = line.upper().startswith("*ELEMENT") and "C3D10" in line.upper()
+                continue
+            if inside and line.strip():
+                rows.append([int(v) for v in line.split(",")[1:5]])
+    index = np.full(int(ids.max()) + 1, -1)
+    index[ids] = np.arange(len(ids))
+    corners = index[np.array(rows)]
+    on = np.abs(xyz[corners, 2]) <= 1e-9 * max(1.0, float(np.abs(xyz[:, 2]).max()))
+    tri = []
+    for drop in range(4):  # the face opposite corner `drop`
+        keep = [k for k in range(4) if k != drop]
+        sel = on[:, keep].all(axis=1)
+        tri.append(corners[sel][:, keep])
+    return np.vstack(tri)
+
+
+def analyse(doc, design, result, curve, settings, workdir, progress=None, cancelled=None):
+    """Build, mesh and solve the flexspline stress analysis in ``doc``; returns
+    (analysis object, figures dict, arrays) where arrays holds the nodal points and
+    stress tensors for pictures. ``progress(fraction or None, stage)`` and
+    ``cancelled()`` serve a GUI. Bad input or a missing program: DesignError, one line;
+    nothing of the drive is touched (the analysis objects are removed on failure)."""
+    gmsh, ccx = requirements()
+    import ObjectsFem
+    from femtools import ccxtools
+
+    os.makedirs(workdir, exist_ok=True)
+    timings = {}
+    made = []
+
+    current = [0.0, ""]
+
+    def poll():
+        if progress is not None:
+            progress(*current)
+        if cancelled is not None and cancelled():
+            raise Cancelled(f"the stress analysis was cancelled during {current[1]}")
+
+    def stage(fraction, name):
+        current[:] = [fraction, name]
+        poll()
+
+    try:
+        start = time.perf_counter()
+        stage(0.05, "cross-section")
+        section, geometry, quarter = cross_section(design, result, curve, settings)
+        timings["section"] = time.perf_counter() - start
+        stage(0.1, "meshing (Gmsh)")
+        t0 = time.perf_counter()
+        femmesh, h = mesh(section, geometry, design, settings, workdir, gmsh, poll)
+        timings["mesh"] = time.perf_counter() - t0
+        analysis = ObjectsFem.makeAnalysis(doc, "FlexsplineStress")
+        made.append(analysis)
+        model = doc.addObject("Part::Feature", "StressModel")
+        made.append(model)
+        model.Shape = model_solid(section, geometry.half_width)
+        model.Label = "Flexspline stress model"
+        if model.ViewObject is not None:
+            model.ViewObject.Visibility = False
+        mesh_obj = ObjectsFem.makeMeshGmsh(doc, "StressMesh")
+        mesh_obj.Part = model
+        mesh_obj.ElementOrder = "2nd"
+        mesh_obj.CharacteristicLengthMax = h
+        mesh_obj.CharacteristicLengthMin = h / 8
+        mesh_obj.FemMesh = femmesh
+        material = ObjectsFem.makeMaterialSolid(doc, "FlexsplineMaterial")
+        material.Material = material_card(settings)
+        solver = _solver(doc)
+        solver.AnalysisType = "static"
+        solver.MatrixSolverType = "spooles"
+        solver.WorkingDir = workdir
+        load = _load_object(doc, design, settings, geometry, quarter)
+        for child in (mesh_obj, material, solver, load):
+            analysis.addObject(child)
+        stage(0.3, "CalculiX input")
+        t0 = time.perf_counter()
+        fea = ccxtools.FemToolsCcx(analysis, solver)
+        fea.update_objects()
+        fea.setup_working_dir(workdir)
+        with contextlib.redirect_stdout(io.StringIO()):  # 0.20's writer prints its element sets
+            fea.write_inp_file()
+        if not fea.inp_file_name:
+            raise DesignError("stress", "FreeCAD's CalculiX writer wrote no input")
+        model_lines, step_lines, ids, xyz = _boundary(femmesh, geometry, design, quarter)
+        _inject(fea.inp_file_name, model_lines, step_lines)
+        timings["input"] = time.perf_counter() - t0
+        stage(0.4, "solving (CalculiX)")
+        t0 = time.perf_counter()
+        base = os.path.splitext(os.path.basename(fea.inp_file_name))[0]
+        _run([ccx, "-i", base], os.path.dirname(fea.inp_file_name), "ccx", poll)
+        timings["solve"] = time.perf_counter() - t0
+        stage(0.85, "reading the results")
+        t0 = time.perf_counter()
+        frd = os.path.splitext(fea.inp_file_name)[0] + ".frd"
+        node_ids, tensor = read_frd_stress(frd)
+        where_node = {n: k for k, n in enumerate(ids)}
+        points = xyz[[where_node[n] for n in node_ids]]
+        figures = stress.summarize(design, settings, geometry, points, tensor)
+        triangles = mid_plane_triangles(fea.inp_file_name, node_ids, points)
+        fea.load_results()
+        timings["results"] = time.perf_counter() - t0
+        timings["total"] = time.perf_counter() - start
+        figures.update(model=settings.model, mesh=settings.mesh, quarter=quarter, element_size=h,
+                       nodes=femmesh.NodeCount, elements=femmesh.VolumeCount,
+                       settings=settings.to_dict(), timings=timings,
+                       geometry=dict(bore=geometry.bore, root=geometry.root, tip=geometry.tip,
+                                     half_width=geometry.half_width))
+        return analysis, figures, dict(points=points, tensor=tensor, geometry=geometry, triangles=triangles)
+    except BaseException:
+        for obj in reversed(made):
+            _remove_tree(doc, obj)
+        raise
+
+
+def _remove_tree(doc, obj):
+    if obj.Name not in [o.Name for o in doc.Objects]:
+        return
+    for child in list(getattr(obj, "Group", []) or []):
+        _remove_tree(doc, child)
+    doc.removeObject(obj.Name)
