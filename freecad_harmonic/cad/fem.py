@@ -100,6 +100,7 @@ def cross_section(design, result, curve, settings):
     half = design.face_width / 2
     if settings.model == "plain":
         t = settings.wall or rim
+        half = (settings.ring_width or t) / 2
         inner, outer = design.r_m - t / 2, design.r_m + t / 2
         ring = Part.Face(Part.Wire(Part.makeCircle(outer))).cut(Part.Face(Part.Wire(Part.makeCircle(inner))))
         faces = ring.common(Part.makeBox(2 * outer, 2 * outer, 1, App.Vector(0, 0, -0.5))).Faces
@@ -172,12 +173,12 @@ def mesh(section, geometry, design, settings, workdir, gmsh, poll=None):
 SetFactory("OpenCASCADE");
 Merge "section.brep";
 General.NumThreads = {os.cpu_count() or 1};
-Mesh.MeshSizeMax = {h!r};
-Mesh.MeshSizeMin = {h / 8!r};
+Mesh.MeshSizeMax = {float(h)!r};
+Mesh.MeshSizeMin = {float(h) / 8!r};
 Mesh.MeshSizeFromCurvature = 16;
 Mesh.ElementOrder = 2;
 Mesh.SecondOrderLinear = 1;
-Extrude {{0, 0, {geometry.half_width!r}}} {{ Surface{{:}}; Layers{{ {{{first}, {n - first}}}, {{0.6, 1}} }}; }}
+Extrude {{0, 0, {float(geometry.half_width)!r}}} {{ Surface{{:}}; Layers{{ {{{first}, {n - first}}}, {{0.6, 1}} }}; }}
 Physical Volume("Flexspline") = Volume{{:}};
 Mesh 3;
 Mesh.Format = 2;
@@ -223,9 +224,10 @@ def _load_object(doc, design, settings, geometry, quarter):
     return obj
 
 
-def _boundary(femmesh, geometry, design, quarter):
+def _boundary(femmesh, geometry, design, quarter, holds="bore"):
     """(model lines, step lines) of CalculiX input: the bore's radial displacement in
-    a cylindrical system and the symmetry planes."""
+    a cylindrical system (on the whole bore, or with ``holds`` = "midline" on its
+    line in the middle plane z = 0) and the symmetry planes."""
     nodes = femmesh.Nodes  # a new dict on every access: read it once
     ids = np.array(sorted(nodes))
     xyz = np.array([tuple(nodes[i]) for i in ids])
@@ -239,6 +241,8 @@ def _boundary(femmesh, geometry, design, quarter):
     on_x0 = np.abs(xyz[:, 0]) <= tol
     on_y0 = np.abs(xyz[:, 1]) <= tol
     on_z0 = np.abs(xyz[:, 2]) <= tol
+    if holds == "midline":
+        bore &= on_z0
     model = ["** wave generator: the bore in a cylindrical system (1 radial, 2 tangential, 3 axial)",
              "*NSET, NSET=WGBORE"] + [f"{i}," for i in ids[bore]] + [
              "*TRANSFORM, NSET=WGBORE, TYPE=C", "0., 0., 0., 0., 0., 1."]
@@ -359,7 +363,7 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         if model.ViewObject is not None:
             model.ViewObject.Visibility = False
         mesh_obj = ObjectsFem.makeMeshGmsh(doc, "StressMesh")
-        mesh_obj.Part = model
+        setattr(mesh_obj, "Shape" if hasattr(mesh_obj, "Shape") else "Part", model)  # 1.0 renamed Part
         mesh_obj.ElementOrder = "2nd"
         mesh_obj.CharacteristicLengthMax = h
         mesh_obj.CharacteristicLengthMin = h / 8
@@ -371,6 +375,8 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         solver.MatrixSolverType = "spooles"
         solver.WorkingDir = workdir
         load = _load_object(doc, design, settings, geometry, quarter)
+        load.Law = load.Law + ("; on the bore's middle line only" if settings.holds == "midline" else
+                               "; on the whole bore")
         for child in (mesh_obj, material, solver, load):
             analysis.addObject(child)
         stage(0.3, "CalculiX input")
@@ -382,7 +388,7 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
             fea.write_inp_file()
         if not fea.inp_file_name:
             raise DesignError("stress", "FreeCAD's CalculiX writer wrote no input")
-        model_lines, step_lines, ids, xyz = _boundary(femmesh, geometry, design, quarter)
+        model_lines, step_lines, ids, xyz = _boundary(femmesh, geometry, design, quarter, settings.holds)
         _inject(fea.inp_file_name, model_lines, step_lines)
         timings["input"] = time.perf_counter() - t0
         stage(0.4, "solving (CalculiX)")

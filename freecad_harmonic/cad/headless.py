@@ -141,9 +141,10 @@ def stress(data, cad=None, settings=None, out="out", progress=None):
               f"{fat['safety_factor']:.2f} ({fat['formula']})")
         ring = figures["ring_theory"]
         if figures["model"] == "plain":
-            print(f"thin-ring theory: bending stress {ring['theory_beam']:.2f} MPa (E t/2 d_kappa), FEM at the "
-                  f"free end {ring['bending_edge']:.2f} MPa; {ring['theory_shell']:.2f} MPa with E/(1-nu^2), "
-                  f"FEM in the middle {ring['bending_mid']:.2f} MPa")
+            check, shell = ring["check"], ring["shell_check"]
+            print(f"thin-ring check: bending stress {check['fem']:.2f} MPa (FEM, {check['where']}) against "
+                  f"{check['theory']:.2f} MPa ({check['formula']}): ratio {check['ratio']:.4f}; in the middle "
+                  f"{shell['fem']:.2f} MPa against {shell['theory']:.2f} MPa with E / (1 - nu^2)")
         print(f"wrote report.json, stress.png, stress.FCStd, calculix/ in {staging.out}")
     finally:
         App.closeDocument(doc.Name)

@@ -54,7 +54,11 @@ PARAMS = (
           kind=str, choices=("toothed", "plain")),
     Param("mesh", "default", "", "mesh: default, or coarse (a quick preview)", kind=str,
           choices=("default", "coarse")),
-    Param("wall", 0.0, "mm", "wall thickness of the plain ring (0: the rim below the tooth roots)", low=0.0),
+    Param("wall", 0.0, "mm", "wall thickness t of the plain ring (0: the rim below the tooth roots)", low=0.0),
+    Param("ring_width", 0.0, "mm", "face width of the plain ring (0: its wall thickness, a curved bar)", low=0.0),
+    Param("support", "auto", "", "where the wave generator holds the bore: the whole bore surface (the "
+          "bearing), its middle line (a ring free to bend anticlastically), auto: bore for the toothed "
+          "ring, middle line for the plain ring", kind=str, choices=("auto", "bore", "midline")),
 )
 PARAM = {p.key: p for p in PARAMS}
 
@@ -75,6 +79,15 @@ class StressSettings:
     model: str = "toothed"
     mesh: str = "default"
     wall: float = 0.0
+    ring_width: float = 0.0
+    support: str = "auto"
+
+    @property
+    def holds(self):
+        """"bore" or "midline": where the bore's radial displacement is prescribed."""
+        if self.support != "auto":
+            return self.support
+        return "midline" if self.model == "plain" else "bore"
 
     @classmethod
     def from_dict(cls, data):
@@ -243,9 +256,17 @@ def summarize(design, settings, geometry, points, tensor):
     for where_, a, b in (("mid", "mid_outer", "mid_bore"), ("edge", "edge_outer", "edge_bore")):
         # the bending part: half the difference of the two surfaces (their mean is membrane)
         ring["bending_" + where_] = (ring[a] - ring[b]) / 2 if None not in (ring[a], ring[b]) else None
-    if ring["bending_mid"] is not None:
-        ring["ratio_mid_to_shell"] = ring["bending_mid"] / ring["theory_shell"]
-        ring["ratio_edge_to_beam"] = ring["bending_edge"] / ring["theory_beam"]
+    if ring["bending_edge"] is not None:
+        # thin-ring theory's own state is the free end face (sigma_z = 0); a narrow ring
+        # (the plain model's default) is in it across the whole width
+        ring["check"] = dict(theory=ring["theory_beam"], fem=ring["bending_edge"],
+                             ratio=ring["bending_edge"] / ring["theory_beam"],
+                             where="free end face, major axis: (sigma_outer - sigma_bore) / 2",
+                             formula="sigma = E t / 2 * d_kappa, d_kappa = -(w + w'') / r_m^2")
+        ring["shell_check"] = dict(theory=ring["theory_shell"], fem=ring["bending_mid"],
+                                   ratio=ring["bending_mid"] / ring["theory_shell"],
+                                   where="middle of the face width, major axis",
+                                   formula="sigma = E t / (2 (1 - nu^2)) * d_kappa (a wide ring)")
     return dict(von_mises=spot(vm), principal=spot(p1), cycles=cycles,
                 fatigue=dict(safety_factor=worst["safety_factor"] if worst else None,
                              formula="n = 1 / (sigma_a / sigma_f + max(sigma_m, 0) / sigma_u)",
