@@ -412,11 +412,46 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
                        settings=settings.to_dict(), timings=timings,
                        geometry=dict(bore=geometry.bore, root=geometry.root, tip=geometry.tip,
                                      half_width=geometry.half_width))
+        record(analysis, figures)
         return analysis, figures, dict(points=points, tensor=tensor, geometry=geometry, triangles=triangles)
     except BaseException:
         for obj in reversed(made):
             _remove_tree(doc, obj)
         raise
+
+
+#: read-only figures on the Analysis: (property, type, figure path, unit)
+RESULTS = (
+    ("VonMisesMax", "App::PropertyPressure", ("von_mises", "value"), "MPa",
+     "largest von Mises stress"),
+    ("PrincipalMax", "App::PropertyPressure", ("principal", "value"), "MPa",
+     "largest principal stress"),
+    ("HotSpot", "App::PropertyString", ("von_mises", "where"), None,
+     "where the largest von Mises stress is (tooth root, tooth, bore, wall)"),
+    ("FatigueSafetyFactor", "App::PropertyFloat", ("fatigue", "safety_factor"), None,
+     "Goodman: n = 1 / (sigma_a / sigma_f + max(sigma_m, 0) / sigma_u), the worst of tooth roots and bore"),
+    ("Report", "App::PropertyString", (), None, "all the figures (JSON, as report.json)"),
+)
+
+
+def record(analysis, figures):
+    """Put the figures on the Analysis as read-only properties (saved in the FCStd)."""
+    import json
+
+    for name, kind, path, unit, text in RESULTS:
+        if name not in analysis.PropertiesList:
+            analysis.addProperty(kind, name, "Flexspline stress", text)
+            analysis.setEditorMode(name, 1)
+        value = figures
+        for key in path:
+            value = value[key]
+        if name == "Report":
+            value = json.dumps(figures, default=float)
+        elif unit:
+            value = App.Units.Quantity(f"{float(value)!r} {unit}")
+        elif kind == "App::PropertyFloat":
+            value = float(value) if value is not None else 0.0
+        setattr(analysis, name, value)
 
 
 def _remove_tree(doc, obj):

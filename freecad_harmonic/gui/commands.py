@@ -121,6 +121,18 @@ class AnimateMeshing(_DialogCommand):
         return selected_drive() is not None and Gui.ActiveDocument is not None
 
 
+class FlexsplineStress(_Command):
+    icon = "HarmonicDriveStress.svg"
+    menu = "Flexspline stress"
+    tip = ("FEM stress of the flexspline ring under the wave generator (Gmsh, CalculiX): largest von Mises "
+           "stress, where, the fatigue safety factor, and FreeCAD's result pipeline")
+
+    def Activated(self):
+        Gui.doCommand(_drive_line())
+        Gui.doCommand(f"import {GUI}.stress as hd_stress")
+        Gui.doCommand("hd_stress_figures = hd_stress.run(drive)")
+
+
 class ExportDrive(_Command):
     icon = "HarmonicDriveExport.svg"
     menu = "Export"
@@ -142,6 +154,7 @@ COMMANDS = {
     "HarmonicDrive_OmegaStudy": OmegaStudy,
     "HarmonicDrive_Optimize": OptimizeTooth,
     "HarmonicDrive_Animate": AnimateMeshing,
+    "HarmonicDrive_Stress": FlexsplineStress,
     "HarmonicDrive_Export": ExportDrive,
 }
 TOOLBAR = list(COMMANDS)

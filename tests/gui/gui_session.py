@@ -161,6 +161,20 @@ def main():
         Gui.getMainWindow().resize(1600, 1000)
         report["main_window"] = grab(Gui.getMainWindow(), "main_window.png")
         drive.ViewObject.Proxy.panel.reject()
+
+        report["report_view_before_stress"] = report_view_text()
+        # the stress command's run (coarse here to keep CI short; the command runs the default mesh)
+        import freecad_harmonic.gui.stress as hd_stress
+        t = time.perf_counter()
+        figures = hd_stress.run(drive, mesh="coarse")
+        report["stress_s"] = time.perf_counter() - t
+        report["stress_vm"] = figures["von_mises"]["value"] if figures else None
+        analysis = doc.getObject("FlexsplineStress")
+        report["stress_group"] = sorted(o.TypeId for o in analysis.Group) if analysis else []
+        report["stress_safety"] = analysis.FatigueSafetyFactor if analysis else None
+        report["stress_drive_status"] = drive.Status
+        report["view_stress"] = shot3d("view_stress.png")
+        step("stress")
     except Exception:
         errors.append(traceback.format_exc())
     finally:

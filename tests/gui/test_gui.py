@@ -51,16 +51,29 @@ FREECAD_OWN = ("Migrating Start Workbench to Start command",)
 def test_no_python_exception_and_a_clean_report_view(session):
     assert session["errors"] == []
     assert "Traceback" not in session["_log"]
-    lines = [ln for ln in session["report_view"].splitlines() if ln.strip()
+    lines = [ln for ln in session["report_view_before_stress"].splitlines() if ln.strip()
              and not any(own in ln for own in FREECAD_OWN)]
     assert lines == []
+    # the stress run: FreeCAD FEM's own progress lines and the workbench's summary, no error
+    after = session["report_view"]
+    assert "Flexspline stress (" in after and "Error" not in after and "Traceback" not in after
 
 
 def test_every_command_is_there_and_runs(session):
     assert set(session["commands"]) == {"HarmonicDrive_Create", "HarmonicDrive_Edit",
                                         "HarmonicDrive_EnvelopePlot", "HarmonicDrive_OmegaStudy",
-                                        "HarmonicDrive_Animate", "HarmonicDrive_Export", "HarmonicDrive_Optimize"}
-    assert session["steps"][-1] == "exports"
+                                        "HarmonicDrive_Animate", "HarmonicDrive_Export", "HarmonicDrive_Optimize",
+                                        "HarmonicDrive_Stress"}
+    assert session["steps"][-1] == "stress"
+
+
+def test_stress_command_shows_the_result_pipeline(session):
+    assert session["stress_vm"] is not None and session["stress_vm"] > 0
+    assert "Fem::FemPostPipeline" in session["stress_group"]
+    assert any(t.startswith("Fem::FemResultObject") for t in session["stress_group"])
+    assert session["stress_safety"] > 1
+    assert session["stress_drive_status"].startswith("ok")
+    assert non_background(session["view_stress"]) > 0.02
 
 
 def test_panel_edit_changes_the_solid_and_undo_restores_it(session):
