@@ -55,6 +55,18 @@ BODY_DIMENSIONS = [("WallThickness", "App::PropertyLength", "wall_thickness", "c
                    ("Bolts", "App::PropertyInteger", "bolts", "bolt holes on the bolt circle")]
 
 
+#: the frames the bodies can be built in (feature property BodyFrames)
+BODY_FRAMES = ("circular spline", "own")
+
+
+def output_turn(design, wave_generator_angle):
+    """Right-hand turn (deg) of the flexspline about +Z with the circular spline fixed,
+    for WaveGeneratorAngle (deg, clockwise from +Y: a right-hand turn of -angle):
+    +angle (Z_R - Z_F) / Z_F, i.e. -(right-hand input) (Z_R - Z_F) / Z_F
+    (core.flexspline: tooth 0 sits at -s (Z_R - Z_F) / Z_R clockwise, s = angle Z_R / Z_F)."""
+    return wave_generator_angle * (design.z_circular - design.z_flex) / design.z_flex
+
+
 def camel(key):
     return "".join(part[:1].upper() + part[1:] for part in key.split("_"))
 
@@ -156,7 +168,11 @@ class HarmonicDrive:
                   "width (OCC's Shape.Volume integrates a face of many spans with a fixed rule)"),
                  ("FlexsplineVolume", "App::PropertyFloat", "Results",
                   "flexspline volume (mm^3), ring body: the same exact rule; cup or hat: OCC's"),
-                 ("WaveGeneratorBody", "App::PropertyString", "Bodies", "name of the wave generator body")]
+                 ("WaveGeneratorBody", "App::PropertyString", "Bodies", "name of the wave generator body"),
+                 ("BodyFrames", "App::PropertyEnumeration", "Bodies",
+                  "frame of the flexspline and wave-generator bodies: 'circular spline' (placed as they run, "
+                  "the default) or 'own' (each in its own frame, its turn left to an assembly's joint: "
+                  "see cad.assembly)")]
         for name, ftype, group, doc in extra:
             if name not in have:
                 obj.addProperty(ftype, name, group, doc)
@@ -165,6 +181,9 @@ class HarmonicDrive:
                 obj.addProperty(ftype, name, "Flexspline body", f"{doc} (0: the proportion in the README)")
         if "FlexsplineDeformed" not in have:
             obj.FlexsplineDeformed = True
+        if "BodyFrames" not in have:
+            obj.BodyFrames = list(BODY_FRAMES)
+            obj.BodyFrames = BODY_FRAMES[0]
         if "OuterDiameter" not in have:
             obj.OuterDiameter = 0.0
         if "TipClearanceMajor" in have:  # files before 0.2 named the root clearance so
@@ -240,9 +259,10 @@ class HarmonicDrive:
         width = value(obj, "FaceWidth")
         progress = self.progress(obj, d)
         rim = value(obj, "RimThickness")
+        own = getattr(obj, "BodyFrames", BODY_FRAMES[0]) == "own"
         if obj.ShowFlexspline:
             dims = body_dimensions(obj)
-            key = (id(result), progress, obj.FlexsplineDeformed, rim, width, dims)
+            key = (id(result), progress, obj.FlexsplineDeformed, rim, width, dims, own)
             if getattr(self, "_fs_key", None) != key:
                 if d.body_type == "ring":
                     shape = bodies.flexspline(d, wg, result.outline, self.tooth_curve(result), width, rim,
@@ -254,13 +274,16 @@ class HarmonicDrive:
                                                      lambda o: self.curve_of(result, o), rim, progress,
                                                      obj.FlexsplineDeformed, dims)
                     obj.FlexsplineVolume = shape.Volume
+                if own:  # take the flexspline's own turn out: an assembly joint gives it back
+                    turn = output_turn(d, value(obj, "WaveGeneratorAngle"))
+                    shape.rotate(App.Vector(0, 0, 0), App.Vector(0, 0, 1), -turn)
                 set_body(obj, "FlexsplineBody", "Flexspline", shape)
                 self._fs_key = key
         if obj.ShowWaveGenerator:
-            key = (id(result), progress, rim, value(obj, "BearingThickness"), width)
+            key = (id(result), 0.0 if own else progress, rim, value(obj, "BearingThickness"), width)
             if getattr(self, "_wg_key", None) != key:
                 shape = bodies.wave_generator(d, wg, result.outline, width, rim,
-                                              value(obj, "BearingThickness"), progress)
+                                              value(obj, "BearingThickness"), 0.0 if own else progress)
                 set_body(obj, "WaveGeneratorBody", "WaveGenerator", shape)
                 self._wg_key = key
         for child in (body(obj, "FlexsplineBody"), body(obj, "WaveGeneratorBody")):

@@ -30,7 +30,6 @@ import math
 import os
 import shutil
 import subprocess
-import sys
 import time
 
 import numpy as np
@@ -39,7 +38,7 @@ import Part
 
 from ..core import stress
 from ..core.errors import DesignError
-from . import bodies, shapes
+from . import bodies, freecad_path, shapes
 
 
 class Cancelled(Exception):
@@ -64,10 +63,7 @@ def _binary(name, pref_group, pref_key):
 def requirements():
     """(gmsh, ccx) executables; raises DesignError (one line: what is missing and how
     to install it) when FEM, Gmsh or CalculiX is not on this machine."""
-    for sub in (("Mod", "Fem"), ("Ext",)):  # library use: freecadcmd adds them itself
-        path = os.path.join(App.getResourceDir(), *sub)
-        if os.path.isdir(path) and path not in sys.path:
-            sys.path.append(path)
+    freecad_path.add_resource_paths("Fem")
     try:
         import Fem  # noqa: F401
         import ObjectsFem  # noqa: F401

@@ -1,0 +1,148 @@
+"""The drive as an assembly: circular spline fixed, wave generator and flexspline
+turning about the drive's axis at the drive's ratio.
+
+Kinematics (circular spline fixed, right-hand angles about +Z): a wave-generator turn
+psi_WG turns the flexspline by
+    psi_FS = -psi_WG (Z_R - Z_F) / Z_F          (Z_R > Z_F: the opposite way, slower)
+e.g. 80 / 82 teeth: -1/40 of the input. The feature's WaveGeneratorAngle (clockwise
+from +Y) is -psi_WG, so the flexspline's deformation follows the input.
+
+FreeCAD 1.0 (Mod/Assembly): an Assembly::AssemblyObject holding App::Links to the
+circular spline (the drive), the wave generator and the flexspline bodies (built in
+their own frames: BodyFrames = "own"), a grounded joint on the circular spline and a
+revolute joint about the drive's axis for each moving part. The input is the wave
+generator's turn on its revolute joint (its link's placement: drag it in the GUI, or
+:func:`turn`). The coupling is an expression on the flexspline link's placement, not
+1.0's Gears joint: that joint relates the orbit of one part's centre about the other
+to its spin, so it has no meaning for coaxial parts (measured: the solver crashes on a
+coaxial Gears or Belt joint, and between parts apart it leaves the second part still).
+
+FreeCAD 0.20 has no Assembly workbench: the same links and expressions in an
+App::Part, without joints.
+"""
+import FreeCAD as App
+
+from . import freecad_path
+from .feature import body
+
+#: names of the assembly's members
+LINKS = (("CircularSplineLink", None), ("WaveGeneratorLink", "WaveGeneratorBody"), ("FlexsplineLink", "FlexsplineBody"))
+
+
+def has_assembly(doc):
+    """True when this FreeCAD has the Assembly workbench's objects (1.0)."""
+    freecad_path.add_resource_paths("Assembly")
+    try:
+        import AssemblyApp  # noqa: F401  (registers Assembly::AssemblyObject)
+    except ImportError:
+        return False
+    return "Assembly::AssemblyObject" in doc.supportedTypes()
+
+
+def _joint_module():
+    freecad_path.add_resource_paths("Assembly")
+    import JointObject
+
+    return JointObject
+
+
+def signed_turn(placement):
+    """Right-hand turn (deg, -180..180) of a placement about +Z: its yaw."""
+    return placement.Rotation.toEuler()[0]
+
+
+def make_assembly(drive, name="HarmonicDriveAssembly", joints=None):
+    """The assembly of ``drive`` (see the module doc); returns it. ``joints``: None =
+    FreeCAD's Assembly when present (1.0), False = an App::Part (0.20's way)."""
+    doc = drive.Document
+    drive.ShowFlexspline = True
+    drive.ShowWaveGenerator = True
+    drive.BodyFrames = "own"
+    doc.recompute()
+    if joints is None:
+        joints = has_assembly(doc)
+    if joints:
+        asm = doc.addObject("Assembly::AssemblyObject", name)
+    else:
+        asm = doc.addObject("App::Part", name)
+    asm.Label = "Harmonic drive assembly"
+    links = {}
+    for link_name, prop in LINKS:
+        target = drive if prop is None else body(drive, prop)
+        link = asm.newObject("App::Link", link_name) if joints else doc.addObject("App::Link", link_name)
+        if not joints:
+            asm.addObject(link)
+        link.LinkedObject = target
+        link.Placement = App.Placement()
+        links[link_name] = link
+        if target.ViewObject is not None:
+            target.ViewObject.Visibility = False  # the links show them, placed
+    wg, fs = links["WaveGeneratorLink"], links["FlexsplineLink"]
+    wg.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), -_value(drive.WaveGeneratorAngle)))
+    fs.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), 0))  # the angle may go negative
+    # one source: the wave generator's turn drives the feature and the flexspline.
+    # 1.0's solver writes placements back with either sign of the axis and angles in
+    # [0, 360): read and bind the yaw there; 0.20 has no Yaw path (and no solver)
+    psi = f"{wg.Name}.Placement.Rotation.Yaw" if joints else \
+        f"({wg.Name}.Placement.Rotation.Angle * {wg.Name}.Placement.Rotation.Axis.z)"
+    drive.setExpression("WaveGeneratorAngle", f"-{psi}")
+    path = ".Placement.Rotation.Yaw" if joints else ".Placement.Rotation.Angle"
+    fs.setExpression(path, f"-{psi} * ({drive.Name}.ZCircular - {drive.Name}.ZFlex) / {drive.Name}.ZFlex")
+    if joints:
+        _joints(asm, links)
+    doc.recompute()
+    solve(asm)
+    return asm
+
+
+def _value(quantity):
+    return float(getattr(quantity, "Value", quantity))
+
+
+def _joints(asm, links):
+    JointObject = _joint_module()
+    group = asm.newObject("Assembly::JointGroup", "Joints")
+    ground = group.newObject("App::FeaturePython", "GroundedCircularSpline")
+    JointObject.GroundedJoint(ground, links["CircularSplineLink"])
+    cs = links["CircularSplineLink"]
+    for part in ("WaveGeneratorLink", "FlexsplineLink"):
+        joint = group.newObject("App::FeaturePython", part.replace("Link", "Revolute"))
+        JointObject.Joint(joint, JointObject.JointTypes.index("Revolute"))
+        # empty elements: each part's own origin and Z axis, the drive's axis
+        joint.Proxy.setJointConnectors(joint, [[asm, [cs.Name + ".", cs.Name + "."]],
+                                               [asm, [links[part].Name + ".", links[part].Name + "."]]])
+        joint.Label = part.replace("Link", " revolute (drive axis)")
+
+
+def solve(asm):
+    """Solve the joints (1.0) and recompute; returns the solver's code (0 = solved)."""
+    code = asm.solve() if hasattr(asm, "solve") else 0
+    asm.Document.recompute()
+    return code
+
+
+def turn(asm, degrees):
+    """Turn the input: the wave generator to ``degrees`` (right hand about +Z) on its
+    revolute joint, then recompute and solve; returns the flexspline's turn (deg)."""
+    wg = member(asm, "WaveGeneratorLink")
+    wg.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), degrees))
+    asm.Document.recompute()
+    solve(asm)
+    return signed_turn(member(asm, "FlexsplineLink").Placement)
+
+
+def member(asm, name):
+    """The assembly's link ``name`` (CircularSplineLink, WaveGeneratorLink, FlexsplineLink)."""
+    for obj in asm.Group:
+        if obj.TypeId == "App::Link" and obj.Name.rstrip("0123456789") == name:
+            return obj
+    raise KeyError(name)
+
+
+def export_step(asm, path):
+    """STEP of the assembly: one body per part, placed (FreeCAD's Import writes the
+    App::Part / Assembly with its links as a STEP assembly)."""
+    import Import
+
+    Import.export([asm], path)
+    return path
