@@ -276,7 +276,9 @@ class HarmonicDrive:
                     obj.FlexsplineVolume = shape.Volume
                 if own:  # take the flexspline's own turn out: an assembly joint gives it back
                     turn = output_turn(d, value(obj, "WaveGeneratorAngle"))
-                    shape.rotate(App.Vector(0, 0, 0), App.Vector(0, 0, 1), -turn)
+                    m = App.Matrix()
+                    m.rotateZ(math.radians(-turn))
+                    shape.transformShape(m, True)  # copy: into the geometry, not a location
                 set_body(obj, "FlexsplineBody", "Flexspline", shape)
                 self._fs_key = key
         if obj.ShowWaveGenerator:

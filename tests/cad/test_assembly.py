@@ -1,0 +1,119 @@
+"""The drive as an assembly (FreeCAD 1.0: Assembly workbench with joints; 0.20: an
+App::Part). Output angles are compared with the ratio computed here from the tooth
+counts; the flexspline in the assembly must sit where the drive itself puts it."""
+import math
+
+import numpy as np
+import pytest
+
+from .conftest import freecad
+
+App = freecad()
+from freecad_harmonic.cad import assembly, make_harmonic_drive  # noqa: E402
+
+
+def expected_turn(z_flex, z_circular, psi):
+    # circular spline fixed: one wave-generator turn moves the flexspline back by
+    # (Z_R - Z_F) teeth out of Z_F
+    return -psi * (z_circular - z_flex) / z_flex
+
+
+def wrap(deg):
+    return (deg + 180.0) % 360.0 - 180.0
+
+
+@pytest.mark.parametrize("z_flex, z_circular, module", [(80, 82, 0.5), (120, 124, 0.4)])
+def test_turning_the_input_turns_the_output_at_the_ratio(doc, z_flex, z_circular, module):
+    drive = make_harmonic_drive(doc, ZFlex=z_flex, ZCircular=z_circular, Module=module)
+    asm = assembly.make_assembly(drive)
+    assert drive.Status.startswith("ok")
+    for psi in (25.0, -70.0, 150.0):
+        out = assembly.turn(asm, psi)
+        assert out == pytest.approx(expected_turn(z_flex, z_circular, psi), abs=1e-9)
+        assert float(drive.WaveGeneratorAngle.Value) == pytest.approx(-psi, abs=1e-9)
+        cs = assembly.member(asm, "CircularSplineLink")
+        assert cs.Placement.isIdentity()
+
+
+def test_the_assembly_puts_the_flexspline_where_the_drive_does(doc):
+    # the same drive, bodies in the circular spline's frame at the same wave-generator
+    # angle: the assembly's placed flexspline must coincide with it
+    psi = 40.0
+    drive = make_harmonic_drive(doc, ZFlex=80, ZCircular=82, Module=0.5, ShowFlexspline=True)
+    drive.WaveGeneratorAngle = -psi
+    doc.recompute()
+    reference = doc.getObject(drive.FlexsplineBody).Shape.copy()
+    asm = assembly.make_assembly(drive)
+    assembly.turn(asm, psi)
+    link = assembly.member(asm, "FlexsplineLink")
+    placed = link.LinkedObject.Shape.copy()
+    placed.Placement = link.Placement
+    # every vertex of the placed body on a vertex of the reference (a wrong turn
+    # moves the teeth by a fraction of a pitch, 0.02 mm and more)
+    from scipy.spatial import cKDTree
+
+    ref = np.array([tuple(v.Point) for v in reference.Vertexes])
+    got = np.array([tuple(v.Point) for v in placed.Vertexes])
+    assert len(ref) == len(got)
+    assert cKDTree(ref).query(got)[0].max() < 1e-6
+
+
+def test_edit_of_tooth_counts_through_the_assembly_survives_reopen(doc, tmp_path):
+    drive = make_harmonic_drive(doc, ZFlex=80, ZCircular=82, Module=0.5)
+    asm = assembly.make_assembly(drive)
+    assembly.turn(asm, 60.0)
+    drive.ZFlex = 100
+    drive.ZCircular = 104
+    doc.recompute()
+    assembly.solve(asm)
+    fs = assembly.member(asm, "FlexsplineLink")
+    assert assembly.signed_turn(fs.Placement) == pytest.approx(expected_turn(100, 104, 60.0), abs=1e-9)
+    assert drive.Status.startswith("ok")
+    path = str(tmp_path / "assembly.FCStd")
+    doc.saveAs(path)
+    name, asm_name, drive_name = doc.Name, asm.Name, drive.Name
+    App.closeDocument(name)
+    again = App.openDocument(path)
+    try:
+        back = again.getObject(asm_name)
+        drive2 = again.getObject(drive_name)
+        assert back is not None and drive2.ZFlex == 100
+        out = assembly.turn(back, -30.0)
+        assert out == pytest.approx(expected_turn(100, 104, -30.0), abs=1e-9)
+        assert drive2.Status.startswith("ok")
+        if assembly.has_assembly(again):
+            assert back.TypeId == "Assembly::AssemblyObject"
+            types = {o.Name.rstrip("0123456789"): getattr(o, "JointType", None) for o in again.Objects}
+            assert types["WaveGeneratorRevolute"] == "Revolute" and types["FlexsplineRevolute"] == "Revolute"
+            assert again.getObject("GroundedCircularSpline").ObjectToGround.Name.startswith("CircularSplineLink")
+    finally:
+        App.closeDocument(again.Name)
+
+
+def test_step_export_is_an_assembly_of_three_placed_bodies(doc, tmp_path):
+    import Part
+
+    drive = make_harmonic_drive(doc, ZFlex=80, ZCircular=82, Module=0.5)
+    asm = assembly.make_assembly(drive)
+    assembly.turn(asm, 90.0)
+    path = str(tmp_path / "assembly.step")
+    assembly.export_step(asm, path)
+    text = open(path).read()
+    assert text.count("NEXT_ASSEMBLY_USAGE_OCCURRENCE") >= 3  # one occurrence per part
+    shape = Part.read(path)
+    assert len(shape.Solids) == 3
+    fs = assembly.member(asm, "FlexsplineLink")
+    placed = fs.LinkedObject.Shape.copy()
+    placed.Placement = fs.Placement
+    volumes = sorted(s.Volume for s in shape.Solids)
+    assert min(abs(v - placed.Volume) for v in volumes) < 1e-3 * placed.Volume
+    centre = placed.BoundBox.Center
+    assert any(s.BoundBox.Center.distanceToPoint(centre) < 1e-3 for s in shape.Solids)
+
+
+def test_the_part_fallback_works_on_every_version(doc):
+    drive = make_harmonic_drive(doc, ZFlex=80, ZCircular=82, Module=0.5)
+    asm = assembly.make_assembly(drive, joints=False)
+    assert asm.TypeId == "App::Part"  # the 0.20 way is there on every version
+    out = assembly.turn(asm, 20.0)
+    assert wrap(out) == pytest.approx(expected_turn(80, 82, 20.0), abs=1e-9)
