@@ -296,7 +296,7 @@ def cmd_build(args):
     data, cad = design_from_args(args, headless.CAD_KEYS)
     headless.build(data, cad, args.out, stl=args.stl, flexspline=args.flexspline,
                    dxf_polyline=args.dxf_polyline, check_interference=args.check_interference,
-                   wave_generator_body=args.wave_generator_body)
+                   wave_generator_body=args.wave_generator_body, make_assembly=args.assembly)
     return 0
 
 
@@ -394,6 +394,9 @@ def parser():
                        help="also write bore_polyline.dxf (R12, one POLYLINE) for programs without SPLINE")
     build.add_argument("--check-interference", action="store_true",
                        help="intersect the flexspline teeth with the circular-spline solid at three angles")
+    build.add_argument("--assembly", action="store_true",
+                       help="also make the drive an assembly (FreeCAD 1.0: Assembly with a grounded circular spline "
+                            "and revolute joints; 0.20: an App::Part) and write assembly.step")
     build.set_defaults(func=cmd_build)
     from .core.stress import PARAMS as STRESS_PARAMS
 

@@ -289,7 +289,7 @@ class HarmonicDrive:
                 set_body(obj, "WaveGeneratorBody", "WaveGenerator", shape)
                 self._wg_key = key
         for child in (body(obj, "FlexsplineBody"), body(obj, "WaveGeneratorBody")):
-            if child is not None:
+            if child is not None and child.Placement != obj.Placement:  # an unchanged body stays untouched
                 child.Placement = obj.Placement
 
     @staticmethod

@@ -21,7 +21,7 @@ CAD_KEYS = ("outer_diameter", "wall_thickness", "diaphragm_thickness", "hub_diam
 
 
 def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator_body=False,
-          dxf_polyline=False, check_interference=False):
+          dxf_polyline=False, check_interference=False, make_assembly=False):
     """Build the drive of a design dict (the JSON contract) and write its files into
     ``out`` (atomically: a failed build leaves an existing folder as it was).
     ``cad`` holds the CAD-only keys (CAD_KEYS). Returns the paths written."""
@@ -51,6 +51,11 @@ def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator
         if not obj.Status.startswith("ok") or obj.Shape.isNull():
             raise DesignError("design", obj.Status)
         result = obj.Proxy.result(obj)
+        asm = None
+        if make_assembly:
+            from . import assembly
+            asm = assembly.make_assembly(obj)
+            flexspline = wave_generator_body = True
         with staging as tmp:
             fcstd = os.path.join(tmp, "drive.FCStd")
             doc.saveAs(fcstd)
@@ -74,6 +79,8 @@ def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator
             written += [os.path.join(tmp, n) for n in ("envelope.png", "fit_deviation.png", "sections.png")
                         if os.path.exists(os.path.join(tmp, n))]
             written += list(profile_export.export(result, tmp, obj.Shape.BoundBox.XMax, dxf_polyline).values())
+            if asm is not None:
+                written.append(assembly.export_step(asm, os.path.join(tmp, "assembly.step")))
         print(f"circular spline: {len(obj.Shape.Faces)} faces, volume {obj.CircularSplineVolume:.3f} mm^3, "
               f"valid {obj.Shape.isValid()}")
         if flexspline:
@@ -82,6 +89,11 @@ def build(data, cad=None, out="out", stl=False, flexspline=False, wave_generator
                   f"{obj.FlexsplineVolume:.3f} mm^3, valid {fs.isValid()}")
         if check_interference:
             print(f"interference of the solids: {obj.InterferenceAt}")
+        if asm is not None:
+            kind = "Assembly with joints" if asm.TypeId.startswith("Assembly") else "App::Part (no joints: FreeCAD 0.20)"
+            print(f"assembly: {kind}; the flexspline turns -(Z_R - Z_F)/Z_F = "
+                  f"{-(result.design.z_circular - result.design.z_flex) / result.design.z_flex:.6g} x the "
+                  f"wave generator's turn")
         print("wrote " + ", ".join(os.path.basename(p) for p in written) + f" in {staging.out}")
     finally:
         App.closeDocument(doc.Name)

@@ -133,6 +133,21 @@ class FlexsplineStress(_Command):
         Gui.doCommand("hd_stress_figures = hd_stress.run(drive)")
 
 
+class MakeAssembly(_Command):
+    icon = "HarmonicDriveAssembly.svg"
+    menu = "Assembly"
+    tip = ("Make the drive an assembly: circular spline grounded, wave generator and flexspline on revolute "
+           "joints, the flexspline turning -(Z_R - Z_F)/Z_F x the wave generator (FreeCAD 1.0; an App::Part "
+           "on 0.20). Turn the wave generator to run it")
+
+    def Activated(self):
+        App.ActiveDocument.openTransaction("Harmonic drive assembly")
+        Gui.doCommand(_drive_line())
+        Gui.doCommand("import freecad_harmonic.cad.assembly as hd_assembly")
+        Gui.doCommand("hd_asm = hd_assembly.make_assembly(drive)")
+        App.ActiveDocument.commitTransaction()
+
+
 class ExportDrive(_Command):
     icon = "HarmonicDriveExport.svg"
     menu = "Export"
@@ -155,6 +170,7 @@ COMMANDS = {
     "HarmonicDrive_Optimize": OptimizeTooth,
     "HarmonicDrive_Animate": AnimateMeshing,
     "HarmonicDrive_Stress": FlexsplineStress,
+    "HarmonicDrive_Assembly": MakeAssembly,
     "HarmonicDrive_Export": ExportDrive,
 }
 TOOLBAR = list(COMMANDS)

@@ -162,6 +162,22 @@ def main():
         report["main_window"] = grab(Gui.getMainWindow(), "main_window.png")
         drive.ViewObject.Proxy.panel.reject()
 
+        # the assembly: the command on the drive, the input turned, a picture
+        doc2 = App.newDocument("assembly")
+        drive2 = __import__("freecad_harmonic").make_harmonic_drive(doc2, ZFlex=80, ZCircular=82, Module=0.5)
+        doc2.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(drive2)
+        Gui.runCommand("HarmonicDrive_Assembly")
+        import freecad_harmonic.cad.assembly as hd_assembly
+        asm = __main__.hd_asm
+        report["assembly_type"] = asm.TypeId
+        report["assembly_out"] = hd_assembly.turn(asm, 60.0)
+        report["view_assembly"] = shot3d("view_assembly.png")
+        App.setActiveDocument(doc.Name)
+        Gui.activeDocument().activeView()
+        step("assembly")
+
         report["report_view_before_stress"] = report_view_text()
         # the stress command's run (coarse here to keep CI short; the command runs the default mesh)
         import freecad_harmonic.gui.stress as hd_stress

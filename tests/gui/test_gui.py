@@ -63,8 +63,14 @@ def test_every_command_is_there_and_runs(session):
     assert set(session["commands"]) == {"HarmonicDrive_Create", "HarmonicDrive_Edit",
                                         "HarmonicDrive_EnvelopePlot", "HarmonicDrive_OmegaStudy",
                                         "HarmonicDrive_Animate", "HarmonicDrive_Export", "HarmonicDrive_Optimize",
-                                        "HarmonicDrive_Stress"}
+                                        "HarmonicDrive_Stress", "HarmonicDrive_Assembly"}
     assert session["steps"][-1] == "stress"
+
+
+def test_assembly_command_turns_the_flexspline_at_the_ratio(session):
+    assert session["assembly_out"] == pytest.approx(-60.0 * 2 / 80, abs=1e-9)
+    assert session["assembly_type"] in ("Assembly::AssemblyObject", "App::Part")
+    assert non_background(session["view_assembly"]) > 0.02
 
 
 def test_stress_command_shows_the_result_pipeline(session):
