@@ -16,6 +16,27 @@ def out(line):
     sys.__stdout__.flush()
 
 
+def pictures(anim, drive, name, shot):
+    """An isometric view with the circular spline see-through, and a close view of the
+    teeth at the major axis from the open end (wave-generator angle 0)."""
+    anim.show_angle(0.0)
+    view = Gui.ActiveDocument.ActiveView
+    Gui.Selection.clearSelection()
+    drive.ViewObject.Transparency = 75
+    view.viewIsometric()
+    view.fitAll()
+    view.saveImage(os.path.join(shot, f"animation_{name}.png"), 1200, 900, "White")
+    view.viewTop()
+    cam = view.getCameraNode()
+    r = drive.Proxy.result(drive).design.r_m
+    cam.position.setValue(0, r, 200)
+    cam.height.setValue(0.12 * r)
+    view.redraw()
+    QtGui.QApplication.processEvents()
+    view.saveImage(os.path.join(shot, f"animation_{name}_teeth.png"), 1200, 900, "White")
+    drive.ViewObject.Transparency = 0
+
+
 def main():
     import __main__
     try:
@@ -43,8 +64,29 @@ def main():
             anim.step()
             Gui.ActiveDocument.ActiveView.redraw()
             QtGui.QApplication.processEvents()
-        out(f"meshing animation: {50 / (time.perf_counter() - t):.1f} frames/s over 50 frames "
-            f"(200 teeth + wave generator, top and bottom)")
+        out(f"meshing animation (shaded): {50 / (time.perf_counter() - t):.1f} frames/s over 50 frames "
+            f"(200 teeth on their rim, both end faces, + wave generator)")
+        shot = os.environ.get("FH_BENCH_SHOTS")
+        if shot:
+            pictures(anim, drive, "ring", shot)
+        anim.done(0)
+        cup = App.newDocument("cup")
+        import freecad_harmonic
+        drive = freecad_harmonic.make_harmonic_drive(cup, BodyType="cup")
+        cup.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(drive)
+        Gui.runCommand("HarmonicDrive_Animate")
+        anim = __main__.hd_animation
+        t = time.perf_counter()
+        for _ in range(50):
+            anim.step()
+            Gui.ActiveDocument.ActiveView.redraw()
+            QtGui.QApplication.processEvents()
+        out(f"meshing animation, cup (shaded): {50 / (time.perf_counter() - t):.1f} frames/s over 50 frames "
+            f"(teeth coned front to rear, tube to the diaphragm, open end)")
+        if shot:
+            pictures(anim, drive, "cup", shot)
         anim.done(0)
     finally:
         os._exit(0)

@@ -9,8 +9,6 @@ from PySide import QtCore, QtGui
 
 from ..cad import feature
 from ..core import study
-from ..core.flexspline import neutral_offset_curve, place_points, tooth_poses
-from ..core.kinematics import wave_generator
 from ..report import files, plots, profile_export
 from .plotwidget import PlotWidget
 
@@ -319,35 +317,33 @@ def _num(v):
 
 
 class MeshingAnimation(QtGui.QDialog):
-    """Steps the wave-generator angle: the deformed flexspline and the wave generator
-    move in the 3D view (light coin line sets, recomputed from the kinematics per
-    frame), the circular spline stays fixed."""
+    """Steps the wave-generator angle: the deformed flexspline (shaded teeth; a cup's or
+    hat's coned tube and open end) and the wave generator move in the 3D view, the
+    circular spline stays fixed. The solid bodies are hidden while it runs; the scene
+    (:mod:`.meshing_scene`) moves the points of fixed coin face sets per frame."""
 
     def __init__(self, obj, parent=None):
         super().__init__(parent or Gui.getMainWindow())
         from pivy import coin
+        from ..cad import flexbody
+        from . import meshing_scene as scene
 
         self.obj = obj
         self.setWindowTitle("Meshing animation")
         self.result = obj.Proxy.result(obj)
         d = self.result.design
-        self.wg = wave_generator(d)
-        self.curve = obj.Proxy.tooth_curve(self.result)
-        from ..core.fitting import evaluate
-        self.tooth = evaluate(self.curve, np.linspace(0, 1, 120))
         rim = feature.value(obj, "RimThickness") or 0.01 * d.module * d.z_flex
-        self.race = self.result.outline[:, 1].min() - rim
-        self.width = feature.value(obj, "FaceWidth")
+        race = self.result.outline[:, 1].min() - rim
+        width = feature.value(obj, "FaceWidth")
+        wall = flexbody.dimensions(d, **feature.body_dimensions(obj)._asdict()).wall_thickness
+        self.geometry = scene.Geometry(d, obj.Proxy.tooth_curve(self.result), race, width, wall)
+        self.bore = 0.4 * d.r_m
         self.root = coin.SoSeparator()
         self.root.addChild(self._placement(coin))
-        self.coords = coin.SoCoordinate3()
-        self.lines = coin.SoLineSet()
-        color = coin.SoBaseColor()
-        color.rgb = (0.85, 0.45, 0.1)
-        style = coin.SoDrawStyle()
-        style.lineWidth = 2
-        for node in (color, style, self.coords, self.lines):
-            self.root.addChild(node)
+        self.ring = scene.ShadedSet(coin, self.root, (0.85, 0.45, 0.1), self.geometry.ring_faces())
+        self.tube = (scene.ShadedSet(coin, self.root, (0.85, 0.55, 0.25), self.geometry.tube_faces())
+                     if self.geometry.tube else None)
+        self.cam = scene.ShadedSet(coin, self.root, (0.25, 0.45, 0.75), self.geometry.round_faces())
         Gui.ActiveDocument.ActiveView.getSceneGraph().addChild(self.root)
         self.hidden = []
         for prop in ("FlexsplineBody", "WaveGeneratorBody"):
@@ -384,29 +380,13 @@ class MeshingAnimation(QtGui.QDialog):
         t.rotation = coin.SbRotation(q[0], q[1], q[2], q[3])
         return t
 
-    def frame_points(self, angle):
-        """Line-set points and counts: every tooth (top and bottom) and the WG cam."""
-        d = self.result.design
-        progress = np.radians(angle) * d.z_circular / d.z_flex
-        placed = tooth_poses(d, self.wg, progress, True)
-        x, y = place_points(self.tooth, placed)
-        teeth = np.stack([x, y], axis=-1).reshape(-1, 2)
-        cam = neutral_offset_curve(self.wg, self.race, progress, True, samples=240)
-        cam = np.vstack([cam, cam[:1]])
-        ring = np.vstack([teeth, teeth[:1]])
-        pts, counts = [], []
-        for z in (0.0, self.width):
-            for poly in (ring, cam):
-                pts.append(np.column_stack([poly, np.full(len(poly), z)]))
-                counts.append(len(poly))
-        return np.vstack(pts), counts
-
     def show_angle(self, angle):
         self.angle = angle
-        pts, counts = self.frame_points(angle)
-        self.coords.point.setValues(0, len(pts), pts.tolist())
-        self.coords.point.setNum(len(pts))
-        self.lines.numVertices.setValues(0, len(counts), counts)
+        ring, tube = self.geometry.flexspline(angle)
+        self.ring.move(ring)
+        if self.tube is not None:
+            self.tube.move(tube)
+        self.cam.move(self.geometry.wave_generator(angle, self.bore))
 
     def step(self):
         self.show_angle((self.angle + self.speed.value()) % 360.0)
