@@ -408,6 +408,9 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
                        settings=settings.to_dict(), timings=timings,
                        geometry=dict(bore=geometry.bore, root=geometry.root, tip=geometry.tip,
                                      half_width=geometry.half_width))
+        if design.body_type != "ring" and settings.model == "toothed":
+            figures["note"] = (f"the {design.body_type}'s tooth ring is analysed as a ring loaded over its "
+                               "face width; its tube and diaphragm are not modelled")
         record(analysis, figures)
         return analysis, figures, dict(points=points, tensor=tensor, geometry=geometry, triangles=triangles)
     except BaseException:
