@@ -77,6 +77,9 @@ def make_assembly(drive, name="HarmonicDriveAssembly", joints=None):
         links[link_name] = link
         if target.ViewObject is not None:
             target.ViewObject.Visibility = False  # the links show them, placed
+    sketch = body(drive, "ToothSpaceSketch")
+    if sketch is not None and sketch.ViewObject is not None:
+        sketch.ViewObject.Visibility = False
     wg, fs = links["WaveGeneratorLink"], links["FlexsplineLink"]
     wg.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), -_value(drive.WaveGeneratorAngle)))
     fs.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), 0))  # the angle may go negative

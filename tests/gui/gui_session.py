@@ -174,6 +174,21 @@ def main():
         report["assembly_type"] = asm.TypeId
         report["assembly_out"] = hd_assembly.turn(asm, 60.0)
         report["view_assembly"] = shot3d("view_assembly.png")
+        Gui.Selection.clearSelection()
+        for name in ("WaveGeneratorRevolute", "FlexsplineRevolute", "FlexsplineLink"):
+            if doc2.getObject(name) is not None:
+                Gui.Selection.addSelection(doc2.getObject(name))  # the tree opens to show them
+        mw = Gui.getMainWindow()
+        for tabs in mw.findChildren(QtGui.QTabWidget):  # the combo view's Model tab
+            for i in range(tabs.count()):
+                if tabs.tabText(i) == "Model":
+                    tabs.setCurrentIndex(i)
+        trees = [t for t in mw.findChildren(QtGui.QTreeWidget) if t.isVisible()]
+        if trees:
+            trees[0].expandAll()
+            trees[0].resize(420, 620)
+            report["assembly_tree"] = grab(trees[0], "assembly_tree.png")
+        Gui.Selection.clearSelection()
         App.setActiveDocument(doc.Name)
         Gui.activeDocument().activeView()
         step("assembly")
