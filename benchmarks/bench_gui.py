@@ -37,6 +37,22 @@ def pictures(anim, drive, name, shot):
     drive.ViewObject.Transparency = 0
 
 
+def animate(main_module, drive, name, what):
+    """50 frames of the animation command on the selected drive: frames/s, pictures."""
+    Gui.runCommand("HarmonicDrive_Animate")
+    anim = main_module.hd_animation
+    t = time.perf_counter()
+    for _ in range(50):
+        anim.step()
+        Gui.ActiveDocument.ActiveView.redraw()
+        QtGui.QApplication.processEvents()
+    out(f"meshing animation, {name} (shaded): {50 / (time.perf_counter() - t):.1f} frames/s over 50 frames {what}")
+    shot = os.environ.get("FH_BENCH_SHOTS")
+    if shot:
+        pictures(anim, drive, name, shot)
+    anim.done(0)
+
+
 def main():
     import __main__
     try:
@@ -57,37 +73,14 @@ def main():
         panel.reject()
         out(f"live preview (edit -> engine -> redrawn preview), median of 10: {statistics.median(times) * 1e3:.0f} ms"
             f" (max {max(times) * 1e3:.0f} ms; the debounce adds {__import__('freecad_harmonic.gui.taskpanel', fromlist=['x']).DEBOUNCE_MS} ms after the last keystroke)")
-        Gui.runCommand("HarmonicDrive_Animate")
-        anim = __main__.hd_animation
-        t = time.perf_counter()
-        for _ in range(50):
-            anim.step()
-            Gui.ActiveDocument.ActiveView.redraw()
-            QtGui.QApplication.processEvents()
-        out(f"meshing animation (shaded): {50 / (time.perf_counter() - t):.1f} frames/s over 50 frames "
-            f"(200 teeth on their rim, both end faces, + wave generator)")
-        shot = os.environ.get("FH_BENCH_SHOTS")
-        if shot:
-            pictures(anim, drive, "ring", shot)
-        anim.done(0)
+        animate(__main__, drive, "ring", "(200 teeth on their rim, both end faces, + wave generator)")
         cup = App.newDocument("cup")
         import freecad_harmonic
         drive = freecad_harmonic.make_harmonic_drive(cup, BodyType="cup")
         cup.recompute()
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(drive)
-        Gui.runCommand("HarmonicDrive_Animate")
-        anim = __main__.hd_animation
-        t = time.perf_counter()
-        for _ in range(50):
-            anim.step()
-            Gui.ActiveDocument.ActiveView.redraw()
-            QtGui.QApplication.processEvents()
-        out(f"meshing animation, cup (shaded): {50 / (time.perf_counter() - t):.1f} frames/s over 50 frames "
-            f"(teeth coned front to rear, tube to the diaphragm, open end)")
-        if shot:
-            pictures(anim, drive, "cup", shot)
-        anim.done(0)
+        animate(__main__, drive, "cup", "(teeth coned front to rear, tube to the diaphragm, open end)")
     finally:
         os._exit(0)
 
