@@ -169,3 +169,24 @@ def test_cli_bad_setting_is_one_line_exit_2(tmp_path):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "stress.youngs_modulus" in lines[0]
     assert not (tmp_path / "o").exists()
+
+
+@needs_fem
+def test_odd_tooth_count_takes_the_whole_ring_and_both_waves_agree(doc, tmp_path):
+    # Z_F odd: no mirror plane through the axes, the whole ring is solved; the two waves
+    # (theta and theta + 180 deg) must then carry the same stresses (point symmetry of
+    # the load; the teeth sit half a pitch apart there, so roots are compared by their
+    # extremes near each axis)
+    d = Design(module=0.5, z_flex=61, z_circular=63)
+    analysis, fig, arrays = run(doc, d, tmp_path, mesh="coarse")
+    assert fig["quarter"] is False
+    pts, ten = arrays["points"], arrays["tensor"]
+    hoop = stress.hoop_stress(pts, ten)
+    theta = np.degrees(np.arctan2(pts[:, 0], pts[:, 1]))
+    r = np.hypot(pts[:, 0], pts[:, 1])
+    g = fig["geometry"]
+    root = (r >= g["root"] - 1e-6) & (r <= g["root"] + 0.1 * d.module)
+    pitch = 360.0 / d.z_flex
+    for axis, sign in ((0.0, max), (90.0, min)):
+        near = [sign(hoop[root & (np.abs(((theta - a) + 180) % 360 - 180) <= pitch)]) for a in (axis, axis + 180)]
+        assert near[0] == pytest.approx(near[1], rel=0.05)
