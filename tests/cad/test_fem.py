@@ -190,3 +190,22 @@ def test_odd_tooth_count_takes_the_whole_ring_and_both_waves_agree(doc, tmp_path
     for axis, sign in ((0.0, max), (90.0, min)):
         near = [sign(hoop[root & (np.abs(((theta - a) + 180) % 360 - 180) <= pitch)]) for a in (axis, axis + 180)]
         assert near[0] == pytest.approx(near[1], rel=0.05)
+
+
+@needs_fem
+def test_cancel_during_the_solve_kills_calculix_and_leaves_nothing(doc, tmp_path):
+    stages = []
+
+    def progress(fraction, stage):
+        stages.append(stage)
+
+    def cancelled():  # three polls (0.3 s) into CalculiX's run, which takes over a second
+        return sum(1 for s in stages if s.startswith("solving")) >= 4
+
+    with pytest.raises(fem.Cancelled, match="solving"):
+        fem.analyse(doc, Design(), None, None, stress.StressSettings(model="plain", mesh="coarse"),
+                    str(tmp_path / "work"), progress, cancelled)
+    assert doc.getObject("FlexsplineStress") is None and doc.getObject("StressModel") is None
+    assert not [o for o in doc.Objects if o.Name.startswith(("StressMesh", "CCX_"))]
+    log = (tmp_path / "work" / "ccx.log").read_text()
+    assert "Job finished" not in log  # CalculiX was stopped, not waited for
