@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8" standalone="no" ?>
 <package format="1" xmlns="https://wiki.freecad.org/Package_Metadata">
   <name>Harmonic Drive</name>
-  <description>Strain wave gears (harmonic drives): the circular spline as the exact conjugate envelope of any flexspline tooth, checked at every wave-generator angle, as a live parametric solid with ring, cup and hat flexsplines, coning across the face width, meshing figures, plots and exports.</description>
-  <version>0.3.0</version>
+  <description>Strain wave gears (harmonic drives): the circular spline as the exact conjugate envelope of any flexspline tooth, checked at every wave-generator angle, as a live parametric solid with ring, cup and hat flexsplines, coning across the face width, meshing figures, plots and exports; the flexspline's FEM stress (Gmsh, CalculiX) checked against thin-ring theory; the drive as an Assembly turning at its ratio.</description>
+  <version>0.4.0</version>
   <date>2026-12-15</date>
   <maintainer email="maintainers@freecad-harmonic.org">freecad-harmonic developers</maintainer>
   <author email="maintainers@freecad-harmonic.org">freecad-harmonic developers</author>
@@ -35,4 +35,6 @@
   <depend type="python">ezdxf</depend>
   <depend type="python" optional="true">dask</depend>
   <depend type="python" optional="true">distributed</depend>
+  <depend type="internal" optional="true">FEM</depend>
+  <depend type="internal" optional="true">Assembly</depend>
 </package>
