@@ -93,7 +93,7 @@ def cross_section(design, result, curve, settings):
     z = design.z_flex
     rim = bodies.default_rim(design)
     quarter = settings.model == "plain" or (z % 2 == 0 and symmetric_tooth(result.outline, design.module))
-    half = design.face_width / 2
+    half = design.face_width if stress.coned(design, settings) else design.face_width / 2
     if settings.model == "plain":
         t = settings.wall or rim
         half = (settings.ring_width or t) / 2
@@ -165,6 +165,9 @@ def mesh(section, geometry, design, settings, workdir, gmsh, poll=None):
     h = stress.element_size(design, settings, geometry.root - geometry.bore)
     n = spec["layers"]
     first = n // 2
+    grading = "0.6, 1"
+    if stress.coned(design, settings):  # the whole face width: as fine at both ends
+        first, n, grading = n, 2 * n, "0.5, 1"
     geo = f"""// Flexspline cross-section swept along half the face width (freecad-harmonic)
 SetFactory("OpenCASCADE");
 Merge "section.brep";
@@ -174,7 +177,7 @@ Mesh.MeshSizeMin = {float(h) / 8!r};
 Mesh.MeshSizeFromCurvature = 16;
 Mesh.ElementOrder = 2;
 Mesh.SecondOrderLinear = 1;
-Extrude {{0, 0, {float(geometry.half_width)!r}}} {{ Surface{{:}}; Layers{{ {{{first}, {n - first}}}, {{0.6, 1}} }}; }}
+Extrude {{0, 0, {float(geometry.half_width)!r}}} {{ Surface{{:}}; Layers{{ {{{first}, {n - first}}}, {{{grading}}} }}; }}
 Physical Volume("Flexspline") = Volume{{:}};
 Mesh 3;
 Mesh.Format = 2;
@@ -220,10 +223,12 @@ def _load_object(doc, design, settings, geometry, quarter):
     return obj
 
 
-def _boundary(femmesh, geometry, design, quarter, holds="bore"):
+def _boundary(femmesh, geometry, design, quarter, holds="bore", cone=False):
     """(model lines, step lines) of CalculiX input: the bore's radial displacement in
     a cylindrical system (on the whole bore, or with ``holds`` = "midline" on its
-    line in the middle plane z = 0) and the symmetry planes."""
+    line in the middle plane z = 0) and the symmetry planes. ``cone``: a cup's or
+    hat's tooth ring over its whole face width, w scaled by the coning factor, no
+    middle plane (one bore node holds the axial position)."""
     nodes = femmesh.Nodes  # a new dict on every access: read it once
     ids = np.array(sorted(nodes))
     xyz = np.array([tuple(nodes[i]) for i in ids])
@@ -234,6 +239,8 @@ def _boundary(femmesh, geometry, design, quarter, holds="bore"):
         raise DesignError("stress", "no mesh node lies on the bore: the mesh does not follow the section")
     theta = np.arctan2(xyz[:, 0], xyz[:, 1])
     w = stress.bore_displacement(design, theta)
+    if cone:
+        w = w * stress.coning_factor(design, xyz[:, 2])
     on_x0 = np.abs(xyz[:, 0]) <= tol
     on_y0 = np.abs(xyz[:, 1]) <= tol
     on_z0 = np.abs(xyz[:, 2]) <= tol
@@ -252,7 +259,11 @@ def _boundary(femmesh, geometry, design, quarter, holds="bore"):
     else:
         k = np.flatnonzero(bore)[np.argmin(np.abs(theta[bore]) + np.abs(xyz[bore, 2]))]
         step.append(f"{ids[k]}, 2, 2, 0.")
-    step += [f"{i}, 3, 3, 0." for i in ids[on_z0]]
+    if cone:
+        k = np.flatnonzero(bore)[np.argmin(np.abs(theta[bore]) + np.abs(xyz[bore, 2]))]
+        step.append(f"{ids[k]}, 3, 3, 0.")
+    else:
+        step += [f"{i}, 3, 3, 0." for i in ids[on_z0]]
     return model, step, ids, xyz
 
 
@@ -291,9 +302,9 @@ def read_frd_stress(path):
     return np.array(ids), np.array(rows)
 
 
-def mid_plane_triangles(inp_path, ids, xyz):
+def mid_plane_triangles(inp_path, ids, xyz, z=0.0):
     """Corner-node triangles (indices into ``ids``) of the tetrahedra's faces that lie
-    in the plane z = 0, read from the C3D10 elements of the CalculiX input."""
+    in the plane at height z, read from the C3D10 elements of the CalculiX input."""
     rows = []
     with open(inp_path) as f:
         inside = False
@@ -306,7 +317,7 @@ def mid_plane_triangles(inp_path, ids, xyz):
     index = np.full(int(ids.max()) + 1, -1)
     index[ids] = np.arange(len(ids))
     corners = index[np.array(rows)]
-    on = np.abs(xyz[corners, 2]) <= 1e-9 * max(1.0, float(np.abs(xyz[:, 2]).max()))
+    on = np.abs(xyz[corners, 2] - z) <= 1e-9 * max(1.0, float(np.abs(xyz[:, 2]).max()))
     tri = []
     for drop in range(4):  # the face opposite corner `drop`
         keep = [k for k in range(4) if k != drop]
@@ -384,7 +395,8 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
             fea.write_inp_file()
         if not fea.inp_file_name:
             raise DesignError("stress", "FreeCAD's CalculiX writer wrote no input")
-        model_lines, step_lines, ids, xyz = _boundary(femmesh, geometry, design, quarter, settings.holds)
+        cone = stress.coned(design, settings)
+        model_lines, step_lines, ids, xyz = _boundary(femmesh, geometry, design, quarter, settings.holds, cone)
         _inject(fea.inp_file_name, model_lines, step_lines)
         timings["input"] = time.perf_counter() - t0
         stage(0.4, "solving (CalculiX)")
@@ -399,18 +411,21 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         where_node = {n: k for k, n in enumerate(ids)}
         points = xyz[[where_node[n] for n in node_ids]]
         figures = stress.summarize(design, settings, geometry, points, tensor)
-        triangles = mid_plane_triangles(fea.inp_file_name, node_ids, points)
+        slice_z = geometry.half_width if cone else 0.0  # a cup's open end, else the middle
+        triangles = mid_plane_triangles(fea.inp_file_name, node_ids, points, slice_z)
         fea.load_results()
         timings["results"] = time.perf_counter() - t0
         timings["total"] = time.perf_counter() - start
-        figures.update(model=settings.model, mesh=settings.mesh, quarter=quarter, element_size=h,
+        figures.update(model=settings.model, mesh=settings.mesh, quarter=quarter, element_size=h, slice_z=slice_z,
+                       coned=cone,
                        nodes=femmesh.NodeCount, elements=femmesh.VolumeCount,
                        settings=settings.to_dict(), timings=timings,
                        geometry=dict(bore=geometry.bore, root=geometry.root, tip=geometry.tip,
                                      half_width=geometry.half_width))
         if design.body_type != "ring" and settings.model == "toothed":
-            figures["note"] = (f"the {design.body_type}'s tooth ring is analysed as a ring loaded over its "
-                               "face width; its tube and diaphragm are not modelled")
+            figures["note"] = (f"the {design.body_type}'s tooth ring, its bore moved by the coned w(theta) "
+                               "z / L_ref over the whole face width (open end at z = b); the tube and the "
+                               "diaphragm are not modelled")
         record(analysis, figures)
         return analysis, figures, dict(points=points, tensor=tensor, geometry=geometry, triangles=triangles)
     except BaseException:

@@ -39,6 +39,7 @@ import numpy as np
 
 from .errors import DesignError
 from .params import Param
+from . import coning
 from .kinematics import wave_generator
 
 #: steel by default: a quenched and tempered alloy steel of the 42CrMo4 / 40CrNiMoA
@@ -134,6 +135,23 @@ def bore_displacement(design, theta, samples=4096):
     read it as a uniform stretch of the whole ring (-11 MPa at the default design)."""
     grid = np.linspace(-np.pi / 2, np.pi / 2, samples, endpoint=False)
     return radial_displacement(design, theta) - float(np.mean(radial_displacement(design, grid)))
+
+
+def coned(design, settings):
+    """True when the analysed tooth ring belongs to a cup or hat: its bore then follows
+    the coned deformation (:func:`coning_factor`) over the whole face width."""
+    return design.body_type in coning.CONED and settings.model == "toothed"
+
+
+def coning_factor(design, z):
+    """w(z) / w0 over the tooth ring of a cup or hat, z (mm) from its rear end (0) to
+    the open end (b): omega*(zeta) / omega* with zeta = L - b + z the distance from
+    the diaphragm (:mod:`.coning`: w grows linearly from the diaphragm); 1 for a ring."""
+    z = np.asarray(z, dtype=float)
+    if design.body_type not in coning.CONED:
+        return np.ones_like(z)
+    zeta = coning.body_length(design) - design.face_width + z
+    return coning.omega_at(design, zeta) / design.omega_star
 
 
 def curvature_change(design, theta, step=1e-3):

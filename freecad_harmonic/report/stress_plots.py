@@ -7,8 +7,8 @@ import numpy as np
 from ..core import stress
 
 
-def _slice(points, values, half_width):
-    mid = np.abs(points[:, 2]) <= 1e-9 * max(1.0, half_width)
+def _slice(points, values, half_width, z=0.0):
+    mid = np.abs(points[:, 2] - z) <= 1e-9 * max(1.0, half_width)
     return points[mid], values[mid]
 
 
@@ -45,8 +45,10 @@ def stress_figure(design, settings, figures, points, tensor, triangles, path):
                                pitch=2 * np.pi / design.z_flex)
     vm = stress.von_mises(tensor)
     hoop = stress.hoop_stress(points, tensor)
-    mid, vm_mid = _slice(points, vm, geometry.half_width)
-    _, hoop_mid = _slice(points, hoop, geometry.half_width)
+    z = figures.get("slice_z", 0.0)
+    where = "the open end" if figures.get("coned") else "middle of the face width"
+    mid, vm_mid = _slice(points, vm, geometry.half_width, z)
+    _, hoop_mid = _slice(points, hoop, geometry.half_width, z)
     fig = plt.figure(figsize=(13, 7.5), layout="constrained")
     grid = fig.add_gridspec(2, 2, height_ratios=[1.0, 1.1])
     span = 2.6 * geometry.pitch
@@ -55,7 +57,7 @@ def stress_figure(design, settings, figures, points, tensor, triangles, path):
     for k, (centre, name) in enumerate(((0.0, "major axis"), (90.0, "minor axis"))):
         ax = fig.add_subplot(grid[0, k])
         art = _zoom(ax, points, triangles, vm, centre, span, vmax,
-                    f"von Mises stress at the {name}, middle of the face width")
+                    f"von Mises stress at the {name}, {where}")
     fig.colorbar(art, ax=fig.axes, shrink=0.9, label="von Mises [MPa]", location="right")
     ax = fig.add_subplot(grid[1, :])
     r = np.hypot(mid[:, 0], mid[:, 1])
@@ -78,6 +80,9 @@ def stress_figure(design, settings, figures, points, tensor, triangles, path):
         ax.plot(xs, ys, style, ms=3, lw=0.8, label=label)
     grid_deg = np.linspace(0, 90, 361)
     beam, shell = stress.ring_theory(design, settings, t, np.radians(grid_deg))
+    if figures.get("coned"):  # the deformation at the slice: w0 times the coning factor there
+        factor = float(stress.coning_factor(design, z))
+        beam, shell = beam * factor, shell * factor
     ax.plot(grid_deg, shell, "k-", lw=1, label="thin-ring theory, wall only: E t / (2 (1 - nu^2)) d_kappa")
     ax.plot(grid_deg, -shell, "k-", lw=1)
     ax.plot(grid_deg, beam, "k--", lw=1, label="the same with E (a narrow ring)")
@@ -85,7 +90,7 @@ def stress_figure(design, settings, figures, points, tensor, triangles, path):
     ax.axhline(0, color="0.7", lw=0.5)
     ax.set_xlim(0, 90)
     ax.set_xlabel("angle from the major axis [deg]")
-    ax.set_ylabel("hoop stress, middle of the face width [MPa]")
+    ax.set_ylabel(f"hoop stress, {where} [MPa]")
     fat = figures["fatigue"]
     sf = fat["safety_factor"]
     ax.set_title(f"{design.z_flex} teeth, m = {design.module:g} mm, w0 = {design.w0:g} mm, "

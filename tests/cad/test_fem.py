@@ -209,3 +209,20 @@ def test_cancel_during_the_solve_kills_calculix_and_leaves_nothing(doc, tmp_path
     assert not [o for o in doc.Objects if o.Name.startswith(("StressMesh", "CCX_"))]
     log = (tmp_path / "work" / "ccx.log").read_text()
     assert "Job finished" not in log  # CalculiX was stopped, not waited for
+
+
+@needs_fem
+def test_cup_tooth_ring_follows_the_coning(doc, tmp_path):
+    # a cup's bore follows w(z) = w0 z / L_ref: the open end bends more than the rear
+    # end, by the ratio of their distances from the diaphragm, L / (L - b)
+    d = Design(body_type="cup")
+    analysis, fig, arrays = run(doc, d, tmp_path, mesh="coarse")
+    assert fig["coned"] and fig["von_mises"]["z"] == pytest.approx(d.face_width)
+    pts, ten = arrays["points"], arrays["tensor"]
+    hoop = stress.hoop_stress(pts, ten)
+    theta = np.degrees(np.arctan2(pts[:, 0], pts[:, 1]))
+    r = np.hypot(pts[:, 0], pts[:, 1])
+    bore = (r <= fig["geometry"]["bore"] + 1e-6) & (np.abs(theta) < 1.0)
+    ends = [np.mean(hoop[bore & (np.abs(pts[:, 2] - z) < 1e-6)]) for z in (0.0, d.face_width)]
+    length = 0.8 * d.module * d.z_flex  # the default body length, 0.8 d (README)
+    assert ends[1] / ends[0] == pytest.approx(length / (length - d.face_width), rel=0.1)
