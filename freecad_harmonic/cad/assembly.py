@@ -23,10 +23,11 @@ App::Part, without joints.
 import FreeCAD as App
 
 from . import freecad_path
-from .feature import body
+from .feature import body, value
 
 #: names of the assembly's members
-LINKS = (("CircularSplineLink", None), ("WaveGeneratorLink", "WaveGeneratorBody"), ("FlexsplineLink", "FlexsplineBody"))
+LINKS = (("CircularSplineLink", None), ("WaveGeneratorLink", "WaveGeneratorBody"),
+         ("FlexsplineLink", "FlexsplineBody"))
 
 
 def has_assembly(doc):
@@ -81,7 +82,7 @@ def make_assembly(drive, name="HarmonicDriveAssembly", joints=None):
     if sketch is not None and sketch.ViewObject is not None:
         sketch.ViewObject.Visibility = False
     wg, fs = links["WaveGeneratorLink"], links["FlexsplineLink"]
-    wg.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), -_value(drive.WaveGeneratorAngle)))
+    wg.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), -value(drive, "WaveGeneratorAngle")))
     fs.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), 0))  # the angle may go negative
     # one source: the wave generator's turn drives the feature and the flexspline.
     # 1.0's solver writes placements back with either sign of the axis and angles in
@@ -96,10 +97,6 @@ def make_assembly(drive, name="HarmonicDriveAssembly", joints=None):
     doc.recompute()
     solve(asm)
     return asm
-
-
-def _value(quantity):
-    return float(getattr(quantity, "Value", quantity))
 
 
 def _joints(asm, links):

@@ -58,6 +58,10 @@ def default_rim(design):
     return 0.01 * design.module * design.z_flex
 
 
+#: bore of the wave generator's cam, in multiples of r_m
+CAM_BORE = 0.4
+
+
 def default_bearing(design):
     """Radial thickness of the wave generator's bearing: 0.05 d_F, mm."""
     return 0.05 * design.module * design.z_flex
@@ -124,9 +128,9 @@ def _ring_sectors(points, inner_radius, count=4):
 
 
 def wave_generator(design, wg, outline, width, rim=0.0, bearing=0.0, progress=0.0):
-    """The wave generator as one solid: the elliptical cam (bore 0.4 r_m) with its
+    """The wave generator as one solid: the elliptical cam (bore CAM_BORE r_m) with its
     flexible bearing pressed on, out to the flexspline's inner surface."""
     rim = rim or default_rim(design)
     race = outline[:, 1].min() - rim
     outer = neutral_offset_curve(wg, race, progress, samples=240)
-    return shapes.sector_prism(_ring_sectors(outer, 0.4 * design.r_m), width)
+    return shapes.sector_prism(_ring_sectors(outer, CAM_BORE * design.r_m), width)

@@ -9,11 +9,12 @@ formulas):
 - the undeformed flexspline ring (toothed, or plain for the thin-ring check); by the
   symmetry of the two-wave load a quarter ring (0 <= theta <= 90 deg, between the
   major and the minor axis) when the tooth is symmetric and Z_F even, else the whole
-  ring; always half the face width (z = 0 is the middle plane, z = b / 2 the free end);
-- symmetry planes x = 0, y = 0 and z = 0 held normal to themselves;
+  ring; half the face width (z = 0 is the middle plane, z = b / 2 the free end), or
+  for a cup's or hat's coned tooth ring the whole of it (z = b the open end);
+- symmetry planes x = 0, y = 0 (and z = 0) held normal to themselves;
 - the bore moved radially by the wave generator's w(theta) in a cylindrical system
   (CalculiX *TRANSFORM); that load is the "WaveGeneratorLoad" object of the analysis
-  and is written into CalculiX's input by :func:`solve` (FreeCAD's own writer has no
+  and is written into CalculiX's input by :func:`analyse` (FreeCAD's own writer has no
   displacement that varies along a face), so re-run the analysis with the Harmonic
   Drive's stress command, not the solver's own button.
 
@@ -205,7 +206,7 @@ def material_card(settings):
             "UltimateTensileStrength": f"{settings.ultimate_strength} MPa"}
 
 
-def _load_object(doc, design, settings, geometry, quarter):
+def _load_object(doc, design, quarter, holds, cone):
     obj = doc.addObject("App::FeaturePython", "WaveGeneratorLoad")
     for name, kind, doc_text in (
             ("Law", "App::PropertyString", "radial displacement of the bore, u_r = w(theta)"),
@@ -214,11 +215,18 @@ def _load_object(doc, design, settings, geometry, quarter):
             ("Note", "App::PropertyString", "how this load reaches CalculiX")):
         obj.addProperty(kind, name, "Wave generator", doc_text)
         obj.setEditorMode(name, 1)
-    obj.Law = (f"u_r = rho(theta) - r_m of the {design.wave_generator} wave generator"
-               f" (r_m = {design.r_m:g} mm), tangential and axial free")
+    coning = " x the coning factor z / L_ref" if cone else ""
+    where = "on the bore's middle line only" if holds == "midline" else "on the whole bore"
+    obj.Law = (f"u_r = rho(theta) - r_m of the {design.wave_generator} wave generator (r_m = {design.r_m:g} mm)"
+               f"{coning}, tangential and axial free; {where}")
     obj.MaxDisplacement = design.w0
-    obj.Symmetry = ("quarter ring 0..90 deg, planes x = 0, y = 0, z = 0" if quarter
-                    else "whole ring, plane z = 0; one bore node held tangentially at theta = 0")
+    ring = "quarter ring 0..90 deg, planes x = 0, y = 0" if quarter else "whole ring"
+    if cone:
+        obj.Symmetry = f"{ring}, the whole face width; one bore node held axially"
+    else:
+        obj.Symmetry = f"{ring}, plane z = 0 (half the face width)"
+    if not quarter:
+        obj.Symmetry += "; one bore node held tangentially at theta = 0"
     obj.Note = "written into the CalculiX input by the Harmonic Drive's stress command"
     return obj
 
@@ -256,12 +264,12 @@ def _boundary(femmesh, geometry, design, quarter, holds="bore", cone=False):
         step += [f"{i}, 2, 2, 0." for i in ids[bore & (on_x0 | on_y0)]]
         step += [f"{i}, 1, 1, 0." for i in ids[~bore & on_x0]]
         step += [f"{i}, 2, 2, 0." for i in ids[~bore & on_y0]]
-    else:
-        k = np.flatnonzero(bore)[np.argmin(np.abs(theta[bore]) + np.abs(xyz[bore, 2]))]
-        step.append(f"{ids[k]}, 2, 2, 0.")
+    # the bore node nearest theta = 0, z = 0 holds what no symmetry plane does
+    anchor = ids[np.flatnonzero(bore)[np.argmin(np.abs(theta[bore]) + np.abs(xyz[bore, 2]))]]
+    if not quarter:
+        step.append(f"{anchor}, 2, 2, 0.")
     if cone:
-        k = np.flatnonzero(bore)[np.argmin(np.abs(theta[bore]) + np.abs(xyz[bore, 2]))]
-        step.append(f"{ids[k]}, 3, 3, 0.")
+        step.append(f"{anchor}, 3, 3, 0.")
     else:
         step += [f"{i}, 3, 3, 0." for i in ids[on_z0]]
     return model, step, ids, xyz
@@ -381,9 +389,8 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         solver.AnalysisType = "static"
         solver.MatrixSolverType = "spooles"
         solver.WorkingDir = workdir
-        load = _load_object(doc, design, settings, geometry, quarter)
-        load.Law = load.Law + ("; on the bore's middle line only" if settings.holds == "midline" else
-                               "; on the whole bore")
+        cone = stress.coned(design, settings)
+        load = _load_object(doc, design, quarter, settings.holds, cone)
         for child in (mesh_obj, material, solver, load):
             analysis.addObject(child)
         stage(0.3, "CalculiX input")
@@ -395,7 +402,6 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
             fea.write_inp_file()
         if not fea.inp_file_name:
             raise DesignError("stress", "FreeCAD's CalculiX writer wrote no input")
-        cone = stress.coned(design, settings)
         model_lines, step_lines, ids, xyz = _boundary(femmesh, geometry, design, quarter, settings.holds, cone)
         _inject(fea.inp_file_name, model_lines, step_lines)
         timings["input"] = time.perf_counter() - t0
@@ -408,8 +414,10 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         t0 = time.perf_counter()
         frd = os.path.splitext(fea.inp_file_name)[0] + ".frd"
         node_ids, tensor = read_frd_stress(frd)
-        where_node = {n: k for k, n in enumerate(ids)}
-        points = xyz[[where_node[n] for n in node_ids]]
+        index = np.minimum(np.searchsorted(ids, node_ids), len(ids) - 1)  # ids are sorted
+        if not np.array_equal(ids[index], node_ids):
+            raise DesignError("stress", "CalculiX's results name nodes the mesh does not have")
+        points = xyz[index]
         figures = stress.summarize(design, settings, geometry, points, tensor)
         slice_z = geometry.half_width if cone else 0.0  # a cup's open end, else the middle
         triangles = mid_plane_triangles(fea.inp_file_name, node_ids, points, slice_z)
@@ -452,6 +460,8 @@ def record(analysis, figures):
     """Put the figures on the Analysis as read-only properties (saved in the FCStd)."""
     import json
 
+    from ..report.files import strict
+
     for name, kind, path, unit, text in RESULTS:
         if name not in analysis.PropertiesList:
             analysis.addProperty(kind, name, "Flexspline stress", text)
@@ -460,7 +470,7 @@ def record(analysis, figures):
         for key in path:
             value = value[key]
         if name == "Report":
-            value = json.dumps(figures, default=float)
+            value = json.dumps(strict(figures), allow_nan=False)  # as report.json
         elif unit:
             value = App.Units.Quantity(f"{float(value)!r} {unit}")
         elif kind == "App::PropertyFloat":

@@ -325,19 +325,19 @@ class MeshingAnimation(QtGui.QDialog):
     def __init__(self, obj, parent=None):
         super().__init__(parent or Gui.getMainWindow())
         from pivy import coin
-        from ..cad import flexbody
+        from ..cad import bodies, flexbody
         from . import meshing_scene as scene
 
         self.obj = obj
         self.setWindowTitle("Meshing animation")
         self.result = obj.Proxy.result(obj)
         d = self.result.design
-        rim = feature.value(obj, "RimThickness") or 0.01 * d.module * d.z_flex
+        rim = feature.value(obj, "RimThickness") or bodies.default_rim(d)
         race = self.result.outline[:, 1].min() - rim
         width = feature.value(obj, "FaceWidth")
         wall = flexbody.dimensions(d, **feature.body_dimensions(obj)._asdict()).wall_thickness
         self.geometry = scene.Geometry(d, obj.Proxy.tooth_curve(self.result), race, width, wall)
-        self.bore = 0.4 * d.r_m
+        self.bore = bodies.CAM_BORE * d.r_m
         self.root = coin.SoSeparator()
         self.root.addChild(self._placement(coin))
         self.ring = scene.ShadedSet(coin, self.root, (0.85, 0.45, 0.1), self.geometry.ring_faces())

@@ -163,8 +163,9 @@ def main():
         drive.ViewObject.Proxy.panel.reject()
 
         # the assembly: the command on the drive, the input turned, a picture
+        import freecad_harmonic
         doc2 = App.newDocument("assembly")
-        drive2 = __import__("freecad_harmonic").make_harmonic_drive(doc2, ZFlex=80, ZCircular=82, Module=0.5)
+        drive2 = freecad_harmonic.make_harmonic_drive(doc2, ZFlex=80, ZCircular=82, Module=0.5)
         doc2.recompute()
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(drive2)
