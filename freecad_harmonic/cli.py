@@ -263,7 +263,8 @@ def cmd_optimize(args):
     limits = limits_from_args(args, data)
     design = Design.from_dict(data)
     problem = optimize.Problem(design, _variables(args, design), goal=args.goal, min_clearance=args.min_clearance,
-                               tip_clearance=args.min_tip_clearance, depth=args.min_depth, limits=limits)
+                               tip_clearance=args.min_tip_clearance, depth=args.min_depth, limits=limits,
+                               min_ratcheting=args.min_ratcheting, min_rated=args.min_rated)
     for name, value, low in (("popsize", args.popsize, 4), ("generations", args.generations, 1)):
         if value < low:
             raise DesignError(name, f"{value}: allowed an integer >= {low}")
@@ -297,6 +298,8 @@ def _goal_text(row, goal):
     if row["figures"] is None:
         return "refused"
     value = row["figures"][goal[0]]
+    if value is None:
+        return f"{goal[0]} not limited"
     return f"{goal[0]} {value * 1e3:.4g} um" if goal[2] == "mm" else f"{goal[0]} {value:.4g} {goal[2]}"
 
 
@@ -353,10 +356,19 @@ def cmd_load(args):
 
     import numpy as np
 
-    from .core import coning, load, run_design
+    from .cad.headless import CAD_KEYS
+    from .core import coning, load, ratings, run_design
+    from .core.stress import StressSettings
     from .report import files, load_plots, outputs
 
-    data, _ = design_from_args(args)
+    data, cad = design_from_args(args, CAD_KEYS + ("stress",))
+    settings = cad.get("stress")
+    if settings is not None and not isinstance(settings, dict):
+        raise DesignError("stress", "must be an object like {\"youngs_modulus\": 210000}")
+    settings = StressSettings.from_dict(settings)
+    outer = cad.get("outer_diameter") or 0.0
+    if isinstance(outer, bool) or not isinstance(outer, (int, float)) or not 0 <= outer < float("inf"):
+        raise DesignError("outer_diameter", f"{outer!r}: allowed a length >= 0 mm")
     design = Design.from_dict(data)
     torques = _torques(args.torque)
     for name in ("psi", "t1", "t2", "te_torque"):
@@ -379,7 +391,11 @@ def cmd_load(args):
     stiff = load.stiffness([c.torque for c in curve], [c.twist for c in curve], t1, t2)
     turn, twist = load.transmission_error(d, result.outline, curves, te_torque)
     buckling = load.buckling_torque(d)
+    mesh = ratings.mesh_of(result, progress, settings, outer)
+    rating = mesh.rating()
+    pressure = [float(ratings.contact_pressure(d, c.pairs, c.forces).max()) for c in curve]
     arcsec = 180 * 3600 / math.pi
+    nm = {k: (v / 1e3 if v is not None else None) for k, v in rating["limits"].items()}
     report = {
         "design": design.to_dict(), "derived": d.derived(),
         "model": "pairs around the whole circumference, gaps and normals from the exact geometry; compliance of "
@@ -388,9 +404,25 @@ def cmd_load(args):
                  "the FEM): the stiffness is that of the mesh alone",
         "psi_deg": args.psi or 0.0,
         "torques": [{"torque_Nm": c.torque / 1e3, "twist_arcsec": c.twist * arcsec, "loaded_pairs": c.loaded,
-                     "max_force_N": c.max_force, "forces_N": c.forces} for c in curve],
+                     "max_force_N": c.max_force, "forces_N": c.forces, "max_contact_pressure_MPa": p,
+                     "radial_load_N": ratings.radial_load(c.pairs, c.forces),
+                     "rim_lift_mm": mesh.c_r * ratings.radial_load(c.pairs, c.forces),
+                     "fatigue_safety": mesh.fatigue(c.torque) if c.torque >= 0 else None}
+                    for c, p in zip(curve, pressure)],
         "pairs": {"phi_deg": [math.degrees(v) for v in curve[-1].pairs.phi], "gap_mm": curve[-1].pairs.gap,
-                  "lever_arm_mm": curve[-1].pairs.arm, "compliance_mm_per_N": curve[-1].compliance},
+                  "lever_arm_mm": curve[-1].pairs.arm, "compliance_mm_per_N": curve[-1].compliance,
+                  "radial_share": curve[-1].pairs.radial, "relative_curvature_per_mm": curve[-1].pairs.kappa},
+        "rating": {"rated_torque_Nm": rating["rated_torque"] / 1e3 if rating["rated_torque"] is not None else None,
+                   "limited_by": rating["limited_by"], "limits_Nm": nm,
+                   "ratcheting_torque_Nm": rating["ratcheting_torque"] / 1e3 if rating["ratcheting_torque"] else None,
+                   "rim_radial_compliance_mm_per_N": mesh.c_r, "meshing_depth_mm": mesh.depth,
+                   "safety_factors": ratings.SAFETY, "contact_limit_MPa": ratings.CONTACT_LIMIT,
+                   "model": "ratcheting: the circular spline's rim (thin ring, Roark table 9.2 case 1) gives way "
+                            "by the radial resultant of the pair forces at each major axis until the lift reaches "
+                            "the meshing depth, wave generator and flexspline rigid radially (an upper bound); "
+                            "contact: Hertz line contact from the exact flank curvatures; fatigue: Goodman at the "
+                            "tooth root with the wave generator's bending, the loaded tooth's root bending and "
+                            "the wall's shear (closed form)"},
         "stiffness_Nm_per_rad": {k: (v / 1e3 if k.startswith("K") and v is not None else
                                      (v / 1e3 if k.startswith("T") else v)) for k, v in stiff.items()},
         "transmission_error": {"torque_Nm": te_torque / 1e3, "peak_to_peak_arcsec": float(np.ptp(twist) * arcsec)},
@@ -408,6 +440,11 @@ def cmd_load(args):
         f"{k} {stiff[k] / 1e3:.4g} N m/rad" for k in ("K1", "K2", "K3") if stiff[k]))
     print(f"loaded transmission error at {te_torque / 1e3:g} N m: {np.ptp(twist) * arcsec:.3g} arcsec peak to peak"
           + (f"; torsional buckling of the {d.body_type}: {buckling / 1e3:.4g} N m" if buckling else ""))
+    if rating["rated_torque"] is not None:
+        print(f"rated torque {rating['rated_torque'] / 1e3:.4g} N m (limited by {rating['limited_by']}); "
+              + ", ".join(f"{k} {v:.4g} N m" for k, v in nm.items() if v is not None)
+              + (f"; ratcheting torque {rating['ratcheting_torque'] / 1e3:.4g} N m" if rating["ratcheting_torque"]
+                 else ""))
     print(f"outputs in {staging.out}: report.json, load.png")
     return 0
 
@@ -461,8 +498,11 @@ def parser():
     _add_design_options(opt)
     opt.add_argument("--var", action="append", metavar="KEY[=LOW:HIGH]",
                      help="a variable (repeatable; default: the tooth form's shape parameters)")
-    opt.add_argument("--goal", default="pairs", choices=["pairs", "range", "depth", "gap"],
-                     help="most tooth pairs in contact, widest contact range, deepest mesh, smallest meshing-out gap")
+    opt.add_argument("--goal", default="pairs", choices=["pairs", "range", "depth", "gap", "rated", "stiffness"],
+                     help="most tooth pairs in contact, widest contact range, deepest mesh, smallest meshing-out "
+                          "gap, largest rated torque, stiffest mesh (K2 between 9 and 30 N m)")
+    opt.add_argument("--min-ratcheting", type=float, metavar="NM", help="ratcheting torque >= this (N m)")
+    opt.add_argument("--min-rated", type=float, metavar="NM", help="rated torque >= this (N m)")
     opt.add_argument("--min-clearance", type=float, metavar="MM", help="true minimum clearance >= this (default: "
                      "the backlash)")
     opt.add_argument("--min-tip-clearance", type=float, metavar="M", help="tip clearance at the minor axis >= this "

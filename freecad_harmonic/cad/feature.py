@@ -17,7 +17,7 @@ import os
 import FreeCAD as App
 import Part
 
-from ..core import Design, DesignError, run_design
+from ..core import Design, DesignError, rims, run_design
 from ..core.design import PARAMS
 from ..core.kinematics import wave_generator
 from ..core.teeth import FORMS
@@ -364,7 +364,7 @@ class HarmonicDrive:
             # the one message FreeCAD reports; the feature is marked, the shape stays
             raise RuntimeError(f"{obj.Label}: {exc}") from None
         d = result.design
-        outer = value(obj, "OuterDiameter") or 2 * (d.r_g + max(8 * d.module, 0.1 * d.r_g))
+        outer = rims.outer_diameter(d, value(obj, "OuterDiameter"))
         note = update_sketch(obj, result)
         adopt_all(obj)
         solid = shapes.circular_spline(result.pieces, d.z_circular, outer, value(obj, "FaceWidth"))

@@ -44,10 +44,13 @@ from .kinematics import wave_generator
 #: steel: Young's modulus (N/mm^2), Poisson's ratio
 STEEL = (210000.0, 0.3)
 
-Pairs = namedtuple("Pairs", "phi gap arm alpha height")
+Pairs = namedtuple("Pairs", "phi gap arm alpha height radial kappa", defaults=(None, None))
 """Per flexspline tooth (arrays of Z_F): its wave-generator angle phi (rad), gap (mm),
-lever arm (mm), the normal's angle alpha to the tooth's tangential direction (rad) and
-the contact height above the flexspline root (mm)."""
+lever arm (mm), the normal's angle alpha to the tooth's tangential direction (rad),
+the contact height above the flexspline root (mm), the normal's outward radial share
+radial = n . q / |q| (a pair force F pushes the circular spline outward by F radial)
+and the relative curvature kappa = kappa_F + kappa_C (1/mm; each convex positive) of
+the flexspline flank and the circular-spline flank at the contact."""
 
 Load = namedtuple("Load", "torque twist mesh_twist forces loaded max_force pairs compliance")
 """torque (N mm); twist (rad): mesh twist plus the tube's torsion; forces (N, Z_F);
@@ -82,7 +85,35 @@ def pairs_at(design, outline, curves, progress=0.0, flank="right"):
     alpha = np.arccos(np.clip(np.abs(np.einsum("ij,ij->i", n, tangential)), 0.0, 1.0))
     r_root = np.hypot(outline[:, 0], outline[:, 1] + design.r_m).min()
     height = np.hypot(pts[j, 0], pts[j, 1] + design.r_m) - r_root
-    return Pairs(phi, np.maximum(dist[rows, j], 0.0), arm, alpha, np.maximum(height, 0.0))
+    radial = np.einsum("ij,ij->i", n, qk) / np.hypot(*qk.T)
+    vertex = (right if flank == "right" else left)[j]
+    kappa = _convex_curvature(outline, vertex) + _curve_curvature(getattr(curves, "full", curves), pk)
+    return Pairs(phi, np.maximum(dist[rows, j], 0.0), arm, alpha, np.maximum(height, 0.0), radial, kappa)
+
+
+def _menger(a, b, c):
+    """Signed curvature (1/mm) of the circle through a, b, c (n, 2): positive when
+    the path a -> b -> c turns left."""
+    ab, bc, ac = b - a, c - b, c - a
+    cross = ab[:, 0] * bc[:, 1] - ab[:, 1] * bc[:, 0]
+    return 2 * cross / np.maximum(np.hypot(*ab.T) * np.hypot(*bc.T) * np.hypot(*ac.T), 1e-300)
+
+
+def _convex_curvature(outline, vertex):
+    """Curvature (1/mm) of the tooth outline at its vertices, convex positive: the
+    outline runs left root, tip, right root with the tooth below it, so a convex flank
+    turns right."""
+    i = np.clip(vertex, 1, len(outline) - 2)
+    return -_menger(outline[i - 1], outline[i], outline[i + 1])
+
+
+def _curve_curvature(curves, points):
+    """Curvature (1/mm) of the circular spline's curves at their vertices nearest
+    ``points``, the circular spline's tooth convex positive: the polyline runs with
+    rising polar angle (clockwise), the circular spline's material on its left."""
+    _, i = curves.tree.query(points)
+    i = np.clip(i, 1, len(curves.p) - 2)
+    return -_menger(curves.p[i - 1], curves.p[i], curves.p[i + 1])
 
 
 def pair_compliance(design, pairs, width=None, material=STEEL):

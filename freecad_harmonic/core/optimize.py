@@ -7,13 +7,18 @@ bounds (default :func:`default_bounds`). Goals (one figure of :mod:`.figures`):
 - ``pairs``: most tooth pairs in contact (the weaker flank's, both waves);
 - ``range``: widest contact range (deg of wave-generator angle);
 - ``depth``: deepest mesh (meshing depth, mm);
-- ``gap``: smallest largest meshing-out gap (mm).
+- ``gap``: smallest largest meshing-out gap (mm);
+- ``rated``: largest rated torque (N m, :mod:`.ratings`: ratcheting, buckling,
+  fatigue and contact pressure, the smallest);
+- ``stiffness``: stiffest mesh (N m/rad, the secant between 9 and 30 N m).
 
 Constraints (a design that breaks one is never preferred to one that keeps all):
 true minimum clearance >= ``min_clearance`` mm (default: the design's backlash),
 tip clearance at the minor axis >= ``tip_clearance`` m (default: the verdict's
 ``tip_clearance_min``), meshing depth >= ``depth`` m (default: the verdict's
-``depth_min`` h, h the tooth height). Designs the engine refuses are worst.
+``depth_min`` h, h the tooth height), and when asked ratcheting torque >=
+``min_ratcheting`` N m and rated torque >= ``min_rated`` N m. Designs the engine
+refuses are worst.
 
 Method: scipy's differential evolution (fixed seed, deferred updating so that the
 result does not depend on how many processes evaluate a generation; the starting
@@ -44,6 +49,8 @@ GOALS = {
     "range": ("contact_width_deg", 1.0, "deg", "widest contact range"),
     "depth": ("meshing_depth", 1.0, "mm", "deepest mesh"),
     "gap": ("max_meshing_out_gap", -1.0, "mm", "smallest meshing-out gap"),
+    "rated": ("rated_torque_Nm", 1.0, "N m", "largest rated torque"),
+    "stiffness": ("stiffness_Nm_per_rad", 1.0, "N m/rad", "stiffest mesh (K2, 9 to 30 N m)"),
 }
 PENALTY = 1e6
 #: differential-evolution defaults: population = POPSIZE x variables, generations
@@ -85,6 +92,8 @@ class Problem:
     tip_clearance: float = None          # multiples of m
     depth: float = None                  # multiples of m
     limits: dict = field(default_factory=dict)
+    min_ratcheting: float = None         # N m
+    min_rated: float = None              # N m
 
     def __post_init__(self):
         if self.goal not in GOALS:
@@ -110,6 +119,10 @@ class Problem:
                 spec.check(v)  # inside the parameter's own range
             out.append((key, lo, hi))
         self.variables = out
+        for name in ("min_ratcheting", "min_rated"):
+            value = getattr(self, name)
+            if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise DesignError(name, f"{value!r}: allowed a torque > 0 N m")
         self.limits = verdicts.thresholds(self.limits)
         if self.min_clearance is None:
             self.min_clearance = self.design.backlash + self.limits["min_clearance"] * self.design.module
@@ -140,9 +153,16 @@ class Problem:
         f, m = row["figures"], self.design.module
         # default: the verdict's jumping threshold, depth_min h (h the tooth height)
         depth = self.depth * m if self.depth is not None else self.limits["depth_min"] * f["flexspline_tooth_height"]
-        return {"min_clearance": max(self.min_clearance - f["min_clearance"], 0.0) / m,
-                "tip_clearance": max(self.tip_clearance * m - f["tip_clearance_minor"], 0.0) / m,
-                "depth": max(depth - f["meshing_depth"], 0.0) / m}
+        out = {"min_clearance": max(self.min_clearance - f["min_clearance"], 0.0) / m,
+               "tip_clearance": max(self.tip_clearance * m - f["tip_clearance_minor"], 0.0) / m,
+               "depth": max(depth - f["meshing_depth"], 0.0) / m}
+        # torque constraints: the shortfall as a share of the torque asked (None: never limited)
+        for name, key in (("min_ratcheting", "ratcheting_torque_Nm"), ("min_rated", "rated_torque_Nm")):
+            need = getattr(self, name)
+            if need is not None:
+                have = f.get(key)
+                out[name] = 0.0 if have is None else max(need - have, 0.0) / need
+        return out
 
     def goal_value(self, row):
         """The goal's figure of a row, or None for a refused design; tooth pairs and
@@ -152,6 +172,8 @@ class Problem:
             return None
         key, sign = GOALS[self.goal][:2]
         value = row["figures"][key]
+        if value is None:  # a load figure the mesh never reaches (no limit below ratings.CEILING)
+            return 0.0 if sign < 0 else (1e12 if self.goal == "rated" else 0.0)
         band = row["figures"].get(f"band_{key}")
         if band is not None:
             value = min(value, band) if sign > 0 else max(value, band)

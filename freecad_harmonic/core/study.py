@@ -17,6 +17,7 @@ import warnings
 
 import numpy as np
 
+from . import ratings
 from . import verdict as verdicts
 from .design import PARAMS, Design
 from .errors import DesignError, DesignWarning
@@ -152,6 +153,27 @@ def figures_row(figures):
             **{k: shop[k] for k in ("pairs_within_1_tolerance", "edge_contact_pairs") if k in shop}}
 
 
+#: the load figures of a row (:mod:`.ratings`; N m, N m/rad), rounded to DIGITS
+LOAD_FIGURES = ("rated_torque_Nm", "ratcheting_torque_Nm", "stiffness_Nm_per_rad")
+
+
+def load_row(result):
+    """The load figures of a design (None where the teeth carry nothing): its rated
+    torque and what limits it, its ratcheting torque, and the mesh's secant stiffness
+    between ratings.STIFFNESS_TORQUES (at the wave generator's angle 0)."""
+    try:
+        mesh = ratings.mesh_of(result)
+        rating = mesh.rating()
+        stiffness = mesh.stiffness()
+    except DesignError:
+        return {**{k: None for k in LOAD_FIGURES}, "limited_by": None}
+    values = (rating["rated_torque"], rating["ratcheting_torque"], stiffness)
+    scales = (1e-3, 1e-3, 1e-3)
+    out = {k: (float(f"{v * c:.{DIGITS}g}") if v is not None else None)
+           for k, v, c in zip(LOAD_FIGURES, values, scales)}
+    return {**out, "limited_by": rating["limited_by"]}
+
+
 def evaluate(task):
     """Run one design of a study (a module-level function: workers pickle it).
 
@@ -170,7 +192,7 @@ def evaluate(task):
         return {"figures": None, **_verdict(v), "reason": str(exc)}
     figures = rounded(result.figures, design.r_g)
     v = verdicts.assess(design, figures, limits)
-    row = {"figures": figures_row(figures), **_verdict(v), "reason": None}
+    row = {"figures": {**figures_row(figures), **load_row(result)}, **_verdict(v), "reason": None}
     if shapes:
         row["envelope"] = np.round(result.envelope_points()[::SHAPE_EVERY], 9).tolist()
         row["profile"] = np.round(result.profile[::SHAPE_EVERY], 9).tolist()

@@ -1,9 +1,10 @@
 """Pictures of design studies and of the optimiser (Matplotlib, no pyplot).
 
 - :func:`draw_study`: one parameter: the tooth spaces coloured by the value (a colour
-  bar, readable for 50 values), and the figures against the value with the verdict
+  bar, readable for 50 values), the figures against the value with the verdict
   of every design marked (green good, orange warnings, red fails) and the failing
-  stretches shaded.
+  stretches shaded, and the load figures (rated torque with its limit, ratcheting
+  torque, the mesh's stiffness) against the value.
 - :func:`draw_map`: two parameters: a heat map of each figure (tooth pairs in
   contact, meshing depth, true minimum clearance, meshing-out gap), the designs with
   warnings hatched with dots and the failing ones with crosses; refused designs grey.
@@ -35,7 +36,7 @@ def _label(key):
 
 
 def draw_study(fig, study):
-    ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.2, 1]})
+    ax0, ax1, ax3 = fig.subplots(1, 3, gridspec_kw={"width_ratios": [1.2, 1, 1]})
     values = np.array(study.values, dtype=float)
     norm = Normalize(values.min(), values.max() if values.max() > values.min() else values.min() + 1)
     cmap = colormaps["viridis"]
@@ -78,7 +79,36 @@ def draw_study(fig, study):
     ax1.grid(alpha=0.3)
     refused = len(study.rows) - len(ok)
     ax1.set_title(f"{len(study.rows)} designs, {refused} refused (shaded; the table says why)", fontsize=9)
+    _draw_load(ax3, study, x, ok)
     fig.tight_layout()
+
+
+def _draw_load(ax, study, x, ok):
+    """Rated and ratcheting torque (N m) and the mesh's stiffness against the value."""
+    def of(key):
+        return np.array([np.nan if study.rows[i]["figures"].get(key) is None else study.rows[i]["figures"][key]
+                         for i in ok], dtype=float)
+
+    if ok and "rated_torque_Nm" in study.rows[ok[0]]["figures"]:
+        ax.plot(x, of("rated_torque_Nm"), "o-", color="tab:red", ms=3, lw=1.2, label="rated torque [N m]")
+        ax.plot(x, of("ratcheting_torque_Nm"), "s--", color="tab:orange", ms=3, lw=1,
+                label="ratcheting torque [N m]")
+        twin = ax.twinx()
+        twin.plot(x, of("stiffness_Nm_per_rad") / 1e3, "^-", color="tab:blue", ms=3, lw=1,
+                  label="stiffness K2 [kN m/rad]")
+        twin.set_ylabel("mesh stiffness K2, 9 to 30 N m [kN m/rad]", color="tab:blue")
+        limited = [study.rows[i]["figures"].get("limited_by") for i in ok]
+        for xi, yi, name in zip(x, of("rated_torque_Nm"), limited):
+            if name and np.isfinite(yi):
+                ax.annotate(name, (xi, yi), fontsize=6, xytext=(0, 4), textcoords="offset points",
+                            ha="center", color="tab:red")
+        handles = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
+        ax.legend(handles=handles, fontsize=7, loc="best", framealpha=0.85)
+    ax.set_xlabel(_label(study.param))
+    ax.set_ylabel("torque [N m]")
+    ax.set_yscale("log")
+    ax.set_title("under load: rated torque (its limit named), ratcheting, stiffness", fontsize=9)
+    ax.grid(alpha=0.3)
 
 
 def draw_map(fig, study):
@@ -130,7 +160,8 @@ def draw_convergence(fig, optimum):
     if final is not None:
         ax.plot([ev[-1]], [final * scale], "o", color="tab:red", label=f"best: {final * scale:.4g} {shown}")
     ax.set_xlabel("designs evaluated")
-    ax.set_ylabel(f"{figure.replace('_', ' ')} [{shown}]")
+    name = figure.replace("_Nm_per_rad", "").replace("_Nm", "").replace("_", " ")
+    ax.set_ylabel(f"{name} [{shown}]")
     ax.set_title(f"goal: {words}; {optimum.evaluations} designs in {optimum.seconds:.1f} s ({optimum.status})",
                  fontsize=9)
     ax.legend(fontsize=8)
@@ -141,7 +172,7 @@ def draw_convergence(fig, optimum):
 def study_figure(study, path):
     if study.is_map:
         return _save(draw_map, path, (12, 9), study)
-    return _save(draw_study, path, (13, 5.2), study)
+    return _save(draw_study, path, (18, 5.2), study)
 
 
 def convergence_figure(optimum, path):

@@ -1,0 +1,189 @@
+"""What a strain wave gear is rated by, from the loaded mesh of :mod:`.load`:
+contact pressure, ratcheting torque, fatigue at torque and the rated torque.
+
+Contact pressure (Hertz, line contact of two steel cylinders of length b, the face
+width; Johnson, Contact Mechanics, 1985, eq. 4.45):
+
+    p0 = sqrt(F E* kappa / (pi b)),   E* = E / (2 (1 - nu^2))                  (MPa)
+
+kappa the relative curvature of the two flanks at the contact, from the exact
+profiles (:class:`.load.Pairs`); a conformal contact (relative radius beyond
+CONFORMAL m, the half-width then reaching the working depth) is taken at that radius,
+so that its figure is an upper bound.
+
+Ratcheting. The pair forces push the circular spline outward by their radial shares;
+at each major axis the resultant is W = 1/2 sum_k F_k (n_k . q_k / |q_k|) cos phi_k
+(both waves carry half). The circular spline's rim gives way by c_r W
+(:func:`.rims.radial_compliance`); the teeth skip when that lift reaches the meshing
+depth h_m: the ratcheting torque is the torque where c_r W(T) = h_m. The wave
+generator (cam and bearing) and the flexspline are taken as rigid radially, so the
+figure is an upper bound.
+
+Fatigue at torque (closed form; the FEM of :mod:`.stress` is at zero torque). At the
+tooth root, y = e - h_r outside the neutral layer, the wave generator bends the rim
+by sigma_wg = E y d_kappa (:func:`.stress.curvature_change`) at the major and the minor
+axis; a loaded tooth adds its root bending stress sigma_t = 6 F cos(alpha) y_c / (b s^2)
+(the cantilever of :func:`.load.pair_compliance`, s = pi m / 2, y_c the contact
+height) once per pass through the mesh. With sigma_max = sigma_wg(major) + sigma_t,
+sigma_min = sigma_wg(minor): amplitude (sigma_max - sigma_min) / 2, mean (sigma_max +
+sigma_min) / 2 combined by von Mises with the tube's shear tau = T / (2 pi r_m^2 t) of
+a cup or hat (the rim's for a ring), and Goodman's factor n = 1 / (sigma_a / sigma_f +
+sigma_m / sigma_u) (:func:`.stress.goodman`, the stress settings' material).
+
+Rated torque: the largest torque that keeps every limit,
+
+    ratcheting  T <= T_ratchet / SAFETY["ratcheting"]
+    buckling    T <= T_cr / SAFETY["buckling"]  (cup, hat; :func:`.load.buckling_torque`)
+    fatigue     n(T) >= SAFETY["fatigue"]
+    contact     p0(T) <= CONTACT_LIMIT
+
+each found by bisection of the exact load solution; the limiting one is named.
+"""
+import math
+
+import numpy as np
+
+from . import load, rims
+from .coning import working_curves
+from .errors import DesignError
+from .stress import StressSettings, curvature_change, goodman
+
+#: the largest relative radius of curvature a contact is given (x m, see the docstring)
+CONFORMAL = 10.0
+#: allowed Hertz pressure (MPa): ISO 6336-5 sigma_Hlim of a through-hardened alloy
+#: steel of about 300 HB, quality MQ (1.313 HB + 373)
+CONTACT_LIMIT = 767.0
+#: safety factors of the rated torque's limits (design choices, stated in the README)
+SAFETY = {"ratcheting": 2.0, "buckling": 2.0, "fatigue": 1.0}
+#: the torques (N mm) of the stiffness that studies and the optimiser compare: K2 of
+#: the load command's default curve (15 % and 50 % of 60 N m)
+STIFFNESS_TORQUES = (9000.0, 30000.0)
+#: bisection of a limit's torque: relative tolerance, and the largest torque tried (N mm)
+RELATIVE = 1e-6
+CEILING = 1e10
+
+
+def contact_pressure(design, pairs, forces, material=load.STEEL):
+    """Hertz p0 (MPa) of every pair (0 where it carries nothing)."""
+    e, nu = material
+    e_star = e / (2 * (1 - nu ** 2))
+    kappa = np.maximum(np.nan_to_num(pairs.kappa, nan=0.0), 1.0 / (CONFORMAL * design.module))
+    return np.sqrt(np.maximum(forces, 0.0) * e_star * kappa / (np.pi * design.face_width))
+
+
+def radial_load(pairs, forces):
+    """W (N): the outward resultant at one major axis (module docstring)."""
+    return 0.5 * float(np.sum(forces * pairs.radial * np.cos(pairs.phi)))
+
+
+class Mesh:
+    """The loaded mesh of one design at one wave-generator progress, for any torque:
+    its pairs and compliances on both flanks, the rim's radial compliance, the meshing
+    depth and the stresses of the wave generator's bending at the tooth root."""
+
+    def __init__(self, design, outline, curves, meshing_depth, r_root, progress=0.0, settings=None,
+                 outer_diameter=0.0):
+        self.design = design
+        self.settings = settings or StressSettings()
+        self.material = (self.settings.youngs_modulus, self.settings.poisson_ratio)
+        self.pairs = load.pairs_at(design, outline, curves, progress, "right")
+        self.compliance = load.pair_compliance(design, self.pairs, material=self.material)
+        self.tube = load.tube_compliance(design, self.material)
+        self.depth = meshing_depth
+        self.c_r = rims.radial_compliance(design, r_root, outer_diameter, self.material[0])
+        y = design.e - design.neutral.root_depth  # the tooth root outside the neutral layer
+        bend = self.settings.youngs_modulus * y * curvature_change(design, np.array([0.0, np.pi / 2]))
+        self.sigma_major, self.sigma_minor = float(bend[0]), float(bend[1])
+        self.buckling = load.buckling_torque(design, self.material)
+
+    def solve(self, torque):
+        """(twist, forces) at torque (N mm >= 0)."""
+        theta, forces = load.solve(self.pairs, self.compliance, torque)
+        return theta + torque * self.tube, forces
+
+    def lift(self, torque):
+        """The circular spline's radial give at the major axis (mm)."""
+        return self.c_r * radial_load(self.pairs, self.solve(torque)[1])
+
+    def pressure(self, torque):
+        """The largest Hertz pressure (MPa)."""
+        return float(contact_pressure(self.design, self.pairs, self.solve(torque)[1], self.material).max())
+
+    def root_stress(self, torque):
+        """The largest tooth-root bending stress of a loaded tooth (MPa)."""
+        d = self.design
+        forces = self.solve(torque)[1]
+        s = np.pi * d.module / 2
+        y = np.maximum(self.pairs.height, 0.05 * d.module)
+        return float(np.max(6 * forces * np.cos(self.pairs.alpha) * y / (d.face_width * s ** 2), initial=0.0))
+
+    def shear(self, torque):
+        """The wall's shear stress tau = T / (2 pi r_m^2 t) (MPa), t the tube wall of a
+        cup or hat, the rim of a ring."""
+        d = self.design
+        t = d.wall if d.body_type != "ring" else d.rim
+        return torque / (2 * math.pi * d.r_m ** 2 * t)
+
+    def fatigue(self, torque):
+        """Goodman's factor at the tooth root under torque (module docstring)."""
+        high = self.sigma_major + self.root_stress(torque)
+        amplitude = abs(high - self.sigma_minor) / 2
+        mean = (high + self.sigma_minor) / 2
+        mean = math.copysign(math.sqrt(mean ** 2 + 3 * self.shear(torque) ** 2), mean or 1.0)
+        return goodman(amplitude, mean, self.settings)
+
+    def stiffness(self, torques=None):
+        """The secant torsional stiffness (N mm / rad) of the mesh between two torques
+        (N mm; default STIFFNESS_TORQUES): (T2 - T1) / (twist(T2) - twist(T1))."""
+        t1, t2 = torques or STIFFNESS_TORQUES
+        w1, w2 = self.solve(t1)[0], self.solve(t2)[0]
+        return (t2 - t1) / (w2 - w1) if w2 > w1 else None
+
+    def ratcheting_torque(self):
+        """T (N mm) where the rim's give reaches the meshing depth, or None."""
+        return _first(lambda t: self.lift(t) >= self.depth)
+
+    def limits(self):
+        """{limit: torque (N mm) or None}: the largest torque each limit allows."""
+        ratchet = self.ratcheting_torque()
+        out = {"ratcheting": ratchet / SAFETY["ratcheting"] if ratchet else None,
+               "buckling": self.buckling / SAFETY["buckling"] if self.buckling else None,
+               "fatigue": _first(lambda t: self.fatigue(t) < SAFETY["fatigue"]),
+               "contact": _first(lambda t: self.pressure(t) > CONTACT_LIMIT)}
+        return out, ratchet
+
+    def rating(self):
+        """The rated torque (N mm), its limiting limit, every limit's torque and the
+        ratcheting torque (N mm; None where a limit is not reached below CEILING)."""
+        limits, ratchet = self.limits()
+        found = {k: v for k, v in limits.items() if v is not None}
+        if not found:
+            return {"rated_torque": None, "limited_by": None, "limits": limits, "ratcheting_torque": ratchet}
+        name = min(found, key=found.get)
+        return {"rated_torque": found[name], "limited_by": name, "limits": limits, "ratcheting_torque": ratchet}
+
+
+def _first(broken):
+    """The smallest torque (N mm) at which ``broken(T)`` holds (monotone in T), by
+    bisection to RELATIVE; 0 when it holds at no torque, None below CEILING."""
+    if broken(0.0):
+        return 0.0
+    hi = 1e3
+    while not broken(hi):
+        hi *= 4
+        if hi > CEILING:
+            return None
+    lo = hi / 4 if hi > 1e3 else 0.0
+    while hi - lo > RELATIVE * hi:
+        mid = (lo + hi) / 2
+        lo, hi = (lo, mid) if broken(mid) else (mid, hi)
+    return hi
+
+
+def mesh_of(result, progress=0.0, settings=None, outer_diameter=0.0):
+    """The :class:`Mesh` of an engine result (pipeline.run_design)."""
+    f = result.figures
+    if f["meshing_depth"] <= 0:
+        raise DesignError("omega_star", "the teeth do not mesh: no load can be carried")
+    return Mesh(result.design, result.outline, working_curves(result), f["meshing_depth"],
+                f["circular_spline_root_radius"], progress, settings, outer_diameter)
