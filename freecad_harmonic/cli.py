@@ -351,6 +351,28 @@ def _torques(text):
     return np.linspace(start, stop, int(count)) * 1e3
 
 
+def _fem_checks(result, mesh, outer, settings):
+    """The CalculiX checks of the compliances (cad.fem_checks), printed one line each."""
+    import numpy as np
+
+    from .cad import fem_checks
+
+    d = result.design
+    material = (settings.youngs_modulus, settings.poisson_ratio)
+    loaded = int(np.argmax(mesh.solve(mesh.depth and 30000.0)[1]))
+    checks = {"rim": fem_checks.rim_check(d, result.figures["circular_spline_root_radius"], outer,
+                                          material=material),
+              "tooth": fem_checks.tooth_check(d, result.outline, float(mesh.pairs.height[loaded]),
+                                              material=material)}
+    if d.body_type != "ring":
+        checks["tube"] = fem_checks.tube_check(d, material=material)
+    for name, c in checks.items():
+        c["formula_over_fem"] = c["formula"] / c["fem"]
+        print(f"FEM check, {name}: CalculiX {c['fem']:.4g}, closed formula {c['formula']:.4g} "
+              f"({(c['formula_over_fem'] - 1) * 100:+.1f} %)")
+    return checks
+
+
 def cmd_load(args):
     import math
 
@@ -430,6 +452,8 @@ def cmd_load(args):
         "buckling_formula": None if buckling is None else
         "T_cr = 2 pi r^2 t tau_cr, tau_cr = 0.747 gamma^0.75 E / (1 - nu^2)^0.625 (t/r)^1.25 (r/L)^0.5, gamma 0.67 "
         "(NASA SP-8007)"}
+    if args.fem_check:
+        report["fem_checks"] = _fem_checks(result, mesh, outer, settings)
     with staging as tmp:
         files.write_json(os.path.join(tmp, "report.json"), report)
         load_plots.load_figure(d, curve, stiff, (turn, twist, te_torque), os.path.join(tmp, "load.png"))
@@ -540,6 +564,9 @@ def parser():
     ld.add_argument("--t1", type=float, metavar="NM", help="T1 of K1 (default 15 %% of the largest torque)")
     ld.add_argument("--t2", type=float, metavar="NM", help="T2 of K2 (default 50 %% of the largest torque)")
     ld.add_argument("--te-torque", type=float, metavar="NM", help="torque of the transmission error (default T2)")
+    ld.add_argument("--fem-check", action="store_true",
+                    help="check the rim's, the tooth's (at the most loaded pair's contact height) and a cup's or "
+                         "hat's tube compliance against CalculiX models (Gmsh and CalculiX needed; 10-40 s)")
     ld.set_defaults(func=cmd_load)
     from .core.stress import PARAMS as STRESS_PARAMS
 

@@ -28,10 +28,13 @@ Compliance of a pair (:func:`pair_compliance`), both teeth as cantilevers of wid
 (the face width) loaded at the contact height y above their roots, thickness s at
 mid-height (s = pi m / 2 for both, the tooth thickness on the pitch line), the force
 along the normal at angle alpha to the tooth's tangential direction (Timoshenko beam:
-bending y^3 / (3 E I), I = b s^3 / 12, and shear 1.2 y / (G b s), projected twice by
-cos alpha), plus the contact flattening of a line contact, 4 (1 - nu^2) / (pi E b)
-(the Weber-Banaschek approach without its logarithm; Johnson, Contact Mechanics,
-ch. 5). The circular spline's rim is taken as rigid.
+bending y^3 / (3 E I), I = b s^3 / 12, and shear 1.2 y / (G b s)), on a foundation
+that turns the root section (thickness s_f measured on the outline) like a rigid
+punch on a half-plane, 16 y^2 / (pi E b s_f^2), all projected twice by cos alpha;
+plus the contact flattening of a line contact, 4 (1 - nu^2) / (pi E b) (the
+Weber-Banaschek approach without its logarithm; Johnson, Contact Mechanics, ch. 5).
+The tooth's share is checked against a CalculiX model of the tooth between its
+neighbours on its rim (:mod:`freecad_harmonic.cad.fem_checks`).
 """
 from collections import namedtuple
 
@@ -116,21 +119,78 @@ def _curve_curvature(curves, points):
     return -_menger(curves.p[i - 1], curves.p[i], curves.p[i + 1])
 
 
-def pair_compliance(design, pairs, width=None, material=STEEL):
-    """Compliance of each pair along its normal (mm/N), see the module docstring."""
+#: the height above the root circle, as a share of the tooth height, where the root
+#: thickness s_f of the foundation term is measured (the root fillets end below it)
+ROOT_LEVEL = 0.1
+
+
+def widths(outline, heights):
+    """The tooth outline's width (mm) at ``heights`` (mm above its lowest point)."""
+    o = np.asarray(outline, dtype=float)
+    tip = int(np.argmax(o[:, 1]))
+    low = o[:, 1].min()
+    left, right = o[: tip + 1], o[tip:][::-1]  # both rising towards the tip
+    level = low + np.asarray(heights, dtype=float)
+    left_y, left_i = np.maximum.accumulate(left[:, 1]), np.arange(len(left))
+    right_y = np.maximum.accumulate(right[:, 1])
+    x_left = np.interp(level, left_y, left[:, 0])
+    x_right = np.interp(level, right_y, right[:, 0])
+    del left_i
+    return x_right - x_left
+
+
+def root_thickness(outline):
+    """s_f (mm): the tooth outline's width at ROOT_LEVEL of its height above the root."""
+    o = np.asarray(outline, dtype=float)
+    return float(widths(o, ROOT_LEVEL * (o[:, 1].max() - o[:, 1].min())))
+
+
+#: points of the integration along the tooth's height
+BEAM_POINTS = 200
+
+
+def tooth_compliance(design, height, alpha, outline, width=None, material=STEEL):
+    """One tooth's compliance along the contact normal (mm/N) loaded at ``height`` above
+    its root with the normal at ``alpha`` to the tangential direction: a Timoshenko
+    cantilever whose thickness s(eta) is the outline's width at each height eta
+    (bending int_0^y (y - eta)^2 / (E b s^3 / 12) d eta, shear int_0^y 1.2 / (G b s)
+    d eta; the width taken at most one pitch), on an elastic foundation: the root
+    section of thickness s_f (:func:`root_thickness`) turned by the root moment
+    F cos(alpha) y like a rigid punch on a half-plane (plane stress: theta = 16 M /
+    (pi E b s_f^2); Johnson, Contact Mechanics, 5.2; the form of Weber's foundation
+    term); all projected twice by cos alpha."""
     e, nu = material
     g = e / (2 * (1 + nu))
     b = width or design.face_width
-    s = np.pi * design.module / 2
-    inertia = b * s ** 3 / 12
-    cos2 = np.cos(pairs.alpha) ** 2
+    o = np.asarray(outline, dtype=float)
+    y = np.atleast_1d(np.maximum(height, 0.05 * design.module)).astype(float)
+    u = np.linspace(0.0, 1.0, BEAM_POINTS)
+    eta = y[:, None] * u[None, :]
+    s = np.minimum(widths(o, eta.ravel()).reshape(eta.shape), np.pi * design.module * 2)
+    s = np.maximum(s, 1e-3 * design.module)
+    bend = np.trapz((y[:, None] - eta) ** 2 / (e * b * s ** 3 / 12), eta, axis=1)
+    shear = np.trapz(1.2 / (g * b * s), eta, axis=1)
+    s_f = root_thickness(o)
+    foundation = 16 * y ** 2 / (np.pi * e * b * s_f ** 2)
+    out = np.cos(alpha) ** 2 * (bend + shear + foundation)
+    return out if np.ndim(height) else float(out[0])
+
+
+def pair_compliance(design, pairs, width=None, material=STEEL):
+    """Compliance of each pair along its normal (mm/N), see the module docstring: both
+    teeth (:func:`tooth_compliance`; the circular spline's tooth, loaded at 1.8 m minus
+    the flexspline's contact height from its root, taken with the flexspline tooth's
+    widths) and the line contact."""
+    e, nu = material
+    b = width or design.face_width
+    outline = design.outline()
     y_fs = np.maximum(pairs.height, 0.05 * design.module)
     tooth_height = 1.8 * design.module
     y_cs = np.maximum(tooth_height - y_fs, 0.05 * design.module)  # the circular spline's tooth, from its root
-    bend = (y_fs ** 3 + y_cs ** 3) / (3 * e * inertia)
-    shear = 1.2 * (y_fs + y_cs) / (g * b * s)
+    teeth = (tooth_compliance(design, y_fs, pairs.alpha, outline, b, material)
+             + tooth_compliance(design, y_cs, pairs.alpha, outline, b, material))
     contact = 4 * (1 - nu ** 2) / (np.pi * e * b)
-    return cos2 * (bend + shear) + contact
+    return teeth + contact
 
 
 def tube_compliance(design, material=STEEL):

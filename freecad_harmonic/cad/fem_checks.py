@@ -1,0 +1,293 @@
+"""CalculiX checks of the load analysis' closed-form compliances (core.load,
+core.rims): each model meshed by Gmsh and solved by CalculiX from decks written here
+(no FreeCAD document), its figure set beside the closed formula's.
+
+- ``rim``: the circular spline's rim, a plane-stress ring of width b between the
+  tooth-space root and the outer diameter (a quarter, held on its two symmetry lines),
+  two opposite outward loads W at the major axis; the outward displacement of the
+  rim's outer surface on the load line per newton, against
+  :func:`..core.rims.radial_compliance` (Roark's thin ring).
+- ``tube``: a length l of a cup's or hat's tube (mean radius r_m, wall t), second-order
+  tetrahedra, one end held, the other end a rigid body turned by a moment T about the
+  axis; its twist per unit torque scaled to the body length L (the twist of a tube is
+  linear in its length), against :func:`..core.load.tube_compliance`
+  (L / (G 2 pi r_m^3 t)).
+- ``tooth``: the flexspline tooth on a straight rim of one pitch (the tooth outline
+  as it is, in its own frame), plane stress of width b, the rim's lower edge held; a
+  force along the contact normal at the default contact height, spread over the
+  outline vertices within a tenth of a module of it; the deflection along the normal
+  of the tooth's middle at that height per newton, against
+  :func:`..core.load.tooth_compliance` (a Timoshenko cantilever of thickness pi m / 2
+  on a half-plane foundation).
+
+Gmsh and CalculiX each run under a time limit (TIMEOUT s) and are killed with their
+children on timeout.
+"""
+import math
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+
+import numpy as np
+
+from ..core import load, rims
+from ..core.errors import DesignError
+
+#: seconds each external program may run
+TIMEOUT = 300
+#: elements per module along the tooth model's edges
+MESH_PER_MODULE = 10
+#: steel (MPa, 1) of the checks, as core.load.STEEL
+STEEL = load.STEEL
+
+
+def _which(name):
+    path = shutil.which(name)
+    if not path:
+        raise DesignError("fem", f"the compliance check needs {name} (apt-get install gmsh calculix-ccx)")
+    return path
+
+
+def _run(command, cwd, what):
+    """Run an external program under TIMEOUT in its own process group; one line on failure."""
+    with open(os.path.join(cwd, what + ".log"), "w") as log:
+        proc = subprocess.Popen(command, cwd=cwd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                                env=dict(os.environ, OMP_NUM_THREADS="1"))
+        try:
+            code = proc.wait(timeout=TIMEOUT)
+        except BaseException:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+            raise
+    if code != 0:
+        raise DesignError("fem", f"{what} failed (exit {code}); its log is {os.path.join(cwd, what + '.log')}")
+
+
+def read_msh(path):
+    """(nodes {id: (x, y, z)}, elements [(gmsh type, physical tag, node ids)]) of an
+    ASCII Gmsh 2.2 mesh."""
+    nodes, elements = {}, []
+    with open(path) as f:
+        lines = iter(f.read().split("\n"))
+    for line in lines:
+        if line == "$Nodes":
+            for _ in range(int(next(lines))):
+                parts = next(lines).split()
+                nodes[int(parts[0])] = tuple(float(v) for v in parts[1:4])
+        elif line == "$Elements":
+            for _ in range(int(next(lines))):
+                parts = [int(v) for v in next(lines).split()]
+                ntags = parts[2]
+                elements.append((parts[1], parts[3] if ntags else 0, parts[3 + ntags:]))
+    return nodes, elements
+
+
+#: Gmsh element type -> (CalculiX type, node order from Gmsh's)
+CCX_TYPES = {9: ("CPS6", [0, 1, 2, 3, 4, 5]), 11: ("C3D10", [0, 1, 2, 3, 4, 5, 6, 7, 9, 8])}
+
+
+def write_mesh(path, nodes, elements, solid_tag, sets):
+    """The nodes and the solid elements (physical tag ``solid_tag``) as a CalculiX
+    include, with the node sets ``sets`` {name: [node ids]}."""
+    with open(path, "w") as f:
+        f.write("*NODE, NSET=NALL\n")
+        for k, (x, y, z) in nodes.items():
+            f.write(f"{k}, {x:.12g}, {y:.12g}, {z:.12g}\n")
+        kinds = {}
+        for kind, tag, ids in elements:
+            if tag == solid_tag and kind in CCX_TYPES:
+                kinds.setdefault(kind, []).append(ids)
+        number = 0
+        for kind, rows in kinds.items():
+            name, order = CCX_TYPES[kind]
+            f.write(f"*ELEMENT, TYPE={name}, ELSET=SOLID\n")
+            for ids in rows:
+                number += 1
+                if kind == 9 and _signed_area(nodes, ids) < 0:  # a clockwise triangle: turn it
+                    ids = [ids[i] for i in (0, 2, 1, 5, 4, 3)]
+                f.write(f"{number}, " + ", ".join(str(ids[i]) for i in order) + "\n")
+        for name, ids in sets.items():
+            f.write(f"*NSET, NSET={name}\n")
+            for i in range(0, len(ids), 12):
+                f.write(", ".join(str(v) for v in ids[i:i + 12]) + "\n")
+    return number
+
+
+def _signed_area(nodes, ids):
+    (x1, y1, _), (x2, y2, _), (x3, y3, _) = (nodes[i] for i in ids[:3])
+    return (x2 - x1) * (y3 - y1) - (x3 - x1) * (y2 - y1)
+
+
+def nodes_on(elements, tag):
+    """Sorted node ids of the elements with physical tag ``tag``."""
+    return sorted({n for _, t, ids in elements if t == tag for n in ids})
+
+
+def read_displacements(path):
+    """{node: (ux, uy, uz)} of the last NODE PRINT block of a CalculiX .dat file."""
+    out = {}
+    with open(path) as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) == 4:
+                try:
+                    out[int(parts[0])] = tuple(float(v) for v in parts[1:])
+                except ValueError:
+                    continue
+    return out
+
+
+def _solve(workdir, deck):
+    with open(os.path.join(workdir, "model.inp"), "w") as f:
+        f.write(deck)
+    _run([_which("ccx"), "-i", "model"], workdir, "ccx")
+    return read_displacements(os.path.join(workdir, "model.dat"))
+
+
+def _mesh(workdir, geo):
+    with open(os.path.join(workdir, "model.geo"), "w") as f:
+        f.write(geo + "\nMesh.ElementOrder = 2;\nMesh.MshFileVersion = 2.2;\n")
+    _run([_which("gmsh"), "model.geo", "-3" if "Volume" in geo else "-2", "-o", "model.msh"], workdir, "gmsh")
+    return read_msh(os.path.join(workdir, "model.msh"))
+
+
+def _material(e, nu):
+    return f"*MATERIAL, NAME=STEEL\n*ELASTIC\n{e}, {nu}\n"
+
+
+def rim_check(design, r_root, outer_diameter=0.0, workdir=None, material=STEEL):
+    """{"fem", "formula"} (mm/N): the rim's outward give per newton (module docstring)."""
+    e, nu = material
+    ri, ro = r_root, rims.outer_diameter(design, outer_diameter) / 2
+    if ro <= ri:
+        raise DesignError("outer_diameter", f"{2 * ro:g} mm: allowed above the tooth-space root 2 x {ri:.4g} mm")
+    h = min((ro - ri) / 6, 2 * math.pi * ro / 720)
+    geo = (f"ri = {ri!r}; ro = {ro!r}; h = {h!r};\n"
+           "Point(1) = {0,0,0,h}; Point(2) = {ri,0,0,h}; Point(3) = {ro,0,0,h}; Point(4) = {0,ro,0,h};\n"
+           "Point(5) = {0,ri,0,h};\n"
+           "Line(1) = {2,3}; Circle(2) = {3,1,4}; Line(3) = {4,5}; Circle(4) = {5,1,2};\n"
+           "Curve Loop(1) = {1,2,3,4}; Plane Surface(1) = {1};\n"
+           "Physical Curve(1) = {3}; Physical Curve(2) = {1}; Physical Surface(3) = {1};")
+    with _folder(workdir) as wd:
+        nodes, elements = _mesh(wd, geo)
+        xyz = np.array(list(nodes.values()))
+        ids = np.array(list(nodes))
+        load_node = int(ids[np.argmin(np.hypot(xyz[:, 0], xyz[:, 1] - ri))])
+        probe = int(ids[np.argmin(np.hypot(xyz[:, 0], xyz[:, 1] - ro))])
+        write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3,
+                   {"XSYM": nodes_on(elements, 1), "YSYM": nodes_on(elements, 2), "PROBE": [probe]})
+        force = 1000.0  # N on the whole ring's load point: half of it on the quarter
+        deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
+                + f"*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n{design.face_width!r}\n"
+                "*BOUNDARY\nXSYM, 1\nYSYM, 2\n*STEP\n*STATIC\n*CLOAD\n"
+                f"{load_node}, 2, {force / 2!r}\n*NODE PRINT, NSET=PROBE\nU\n*END STEP\n")
+        u = _solve(wd, deck)
+    return {"fem": u[probe][1] / force, "formula": rims.radial_compliance(design, r_root, outer_diameter, e),
+            "elements": len(elements)}
+
+
+def tube_check(design, workdir=None, material=STEEL, length=None):
+    """{"fem", "formula"} (rad / (N mm)) of the tube's torsion, for the body length."""
+    e, nu = material
+    if design.body_type == "ring":
+        raise DesignError("body_type", "ring: no tube to twist (a cup or hat has one)")
+    t, r = design.wall, design.r_m
+    ri, ro = r - t / 2, r + t / 2
+    piece = length or min(design.length, 4 * t)
+    h = t
+    geo = (f'SetFactory("OpenCASCADE");\nro = {ro!r}; ri = {ri!r}; L = {piece!r}; h = {h!r};\n'
+           "Cylinder(1) = {0,0,0, 0,0,L, ro}; Cylinder(2) = {0,0,0, 0,0,L, ri};\n"
+           "BooleanDifference(3) = {Volume{1}; Delete;}{Volume{2}; Delete;};\n"
+           "Mesh.MeshSizeMin = h; Mesh.MeshSizeMax = h;\n"
+           "bottom() = Surface In BoundingBox{-ro-1,-ro-1,-1e-6, ro+1,ro+1,1e-6};\n"
+           "top() = Surface In BoundingBox{-ro-1,-ro-1,L-1e-6, ro+1,ro+1,L+1e-6};\n"
+           "Physical Surface(1) = {bottom()}; Physical Surface(2) = {top()}; Physical Volume(3) = {3};")
+    with _folder(workdir) as wd:
+        nodes, elements = _mesh(wd, geo)
+        ref, rot = max(nodes) + 1, max(nodes) + 2
+        nodes = dict(nodes)
+        nodes[ref] = (0.0, 0.0, piece)
+        nodes[rot] = (0.0, 0.0, piece)
+        write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3,
+                   {"BOTTOM": nodes_on(elements, 1), "TOP": nodes_on(elements, 2), "ROT": [rot]})
+        torque = 1000.0  # N mm
+        deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
+                + "*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n"
+                f"*RIGID BODY, NSET=TOP, REF NODE={ref}, ROT NODE={rot}\n"
+                f"*BOUNDARY\nBOTTOM, 1, 3\n{ref}, 1, 3\n{rot}, 1, 2\n*STEP\n*STATIC\n*CLOAD\n{rot}, 3, {torque!r}\n"
+                "*NODE PRINT, NSET=ROT\nU\n*END STEP\n")
+        u = _solve(wd, deck)
+    per_length = u[rot][2] / torque / piece
+    return {"fem": per_length * design.length, "formula": load.tube_compliance(design, material),
+            "elements": len(elements), "piece_mm": piece}
+
+
+def tooth_check(design, outline, height=None, workdir=None, material=STEEL):
+    """{"fem", "formula"} (mm/N): the flexspline tooth's deflection along the contact
+    normal per newton at ``height`` mm above its root (default: the middle of the
+    working flank), module docstring."""
+    e, nu = material
+    o = np.asarray(outline, dtype=float)
+    root, tip = o[:, 1].min(), o[:, 1].max()
+    height = (tip - root) / 2 if height is None else height
+    right = np.arange(int(np.argmax(o[:, 1])), len(o))
+    k = right[np.argmin(np.abs(o[right, 1] - (root + height)))]
+    point = o[k]
+    tangent = o[min(k + 1, len(o) - 1)] - o[max(k - 1, 0)]
+    normal = np.array([tangent[1], -tangent[0]]) / np.hypot(*tangent)  # out of the tooth (right flank)
+    bottom = root - design.rim
+    h = design.module / MESH_PER_MODULE
+    width = o[-1, 0] - o[0, 0]
+    row = np.vstack([o[:-1] - [width, 0.0], o[:-1], o + [width, 0.0]])  # the tooth between its neighbours
+    first = len(o) - 1  # the loaded tooth's first vertex in the row
+    pts = [tuple(p) for p in row] + [(row[-1, 0], bottom), (row[0, 0], bottom)]
+    geo = [f"h = {h!r};"] + [f"Point({i + 1}) = {{{x!r}, {y!r}, 0, h}};" for i, (x, y) in enumerate(pts)]
+    n = len(pts)
+    geo += [f"Line({i + 1}) = {{{i + 1}, {(i + 1) % n + 1}}};" for i in range(n)]
+    geo += ["Curve Loop(1) = {" + ", ".join(str(i + 1) for i in range(n)) + "};", "Plane Surface(1) = {1};",
+            f"Physical Curve(1) = {{{n - 1}}};", "Physical Curve(2) = {" + ", ".join(
+                str(first + i + 1) for i in range(len(o) - 1)) + "};", "Physical Surface(3) = {1};"]
+    with _folder(workdir) as wd:
+        nodes, elements = _mesh(wd, "\n".join(geo))
+        ids = np.array(list(nodes))
+        xyz = np.array(list(nodes.values()))[:, :2]
+        edge = np.array(nodes_on(elements, 2))
+        exy = np.array([nodes[i][:2] for i in edge])
+        near = edge[np.hypot(*(exy - point).T) <= 0.1 * design.module]
+        axis = 0.5 * (o[:, 0].min() + o[:, 0].max())
+        probe = int(ids[np.argmin(np.hypot(xyz[:, 0] - axis, xyz[:, 1] - point[1]))])
+        write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3,
+                   {"HELD": nodes_on(elements, 1), "PROBE": [probe]})
+        force = 1.0
+        share = -force * normal / len(near)  # pressed into the tooth
+        loads = "".join(f"{i}, 1, {share[0]!r}\n{i}, 2, {share[1]!r}\n" for i in near)
+        deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
+                + f"*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n{design.face_width!r}\n"
+                "*BOUNDARY\nHELD, 1, 2\n*STEP\n*STATIC\n*CLOAD\n" + loads
+                + "*NODE PRINT, NSET=PROBE\nU\n*END STEP\n")
+        u = _solve(wd, deck)
+    deflection = -float(np.dot(u[probe][:2], normal)) / force
+    alpha = math.acos(min(1.0, abs(normal[0])))
+    formula = float(load.tooth_compliance(design, height, alpha, o, material=material))
+    return {"fem": deflection, "formula": formula, "height_mm": height, "alpha_deg": math.degrees(alpha),
+            "elements": len(elements), "loaded_nodes": int(len(near))}
+
+
+def _folder(workdir):
+    if workdir:
+        os.makedirs(workdir, exist_ok=True)
+        return _Keep(workdir)
+    return tempfile.TemporaryDirectory(prefix="freecad-harmonic-fem-")
+
+
+class _Keep:
+    def __init__(self, path):
+        self.path = path
+
+    def __enter__(self):
+        return self.path
+
+    def __exit__(self, *exc):
+        return False

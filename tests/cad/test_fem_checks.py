@@ -1,0 +1,41 @@
+"""The closed-form compliances of the load analysis against the project's own
+CalculiX models (cad.fem_checks: Gmsh and CalculiX decks, no FreeCAD document): the
+circular spline's rim (Roark's thin ring) within 10 %, a cup's tube in torsion within
+1 %, the flexspline tooth within the 30 % the README states; the meshes' own sanity
+(a ring twice as thick is about eight times stiffer in the FEM too)."""
+import shutil
+
+import pytest
+
+from freecad_harmonic.core import Design, run_design
+from freecad_harmonic.cad import fem_checks
+
+pytestmark = pytest.mark.skipif(not (shutil.which("gmsh") and shutil.which("ccx")), reason="needs gmsh and ccx")
+
+
+@pytest.fixture(scope="module")
+def default():
+    return run_design(Design())
+
+
+def test_rim_against_roarks_thin_ring(default):
+    root = default.figures["circular_spline_root_radius"]
+    c = fem_checks.rim_check(default.design, root)
+    assert c["formula"] / c["fem"] == pytest.approx(1.0, abs=0.10)
+    thick = fem_checks.rim_check(default.design, root, outer_diameter=2 * (root + 2 * (22.2 - root)))
+    assert 5.0 < c["fem"] / thick["fem"] < 9.0  # I ~ h^3: about 8 times stiffer, less the larger radius
+
+
+def test_cup_tube_in_torsion():
+    c = fem_checks.tube_check(Design(body_type="cup"))
+    assert c["formula"] / c["fem"] == pytest.approx(1.0, abs=0.01)
+    with pytest.raises(Exception, match="body_type"):
+        fem_checks.tube_check(Design())
+
+
+@pytest.mark.parametrize("share", [0.4, 0.6])
+def test_tooth_on_its_rim(default, share):
+    o = default.outline
+    c = fem_checks.tooth_check(default.design, o, share * (o[:, 1].max() - o[:, 1].min()))
+    assert c["loaded_nodes"] >= 3
+    assert c["formula"] / c["fem"] == pytest.approx(1.0, abs=0.30)
