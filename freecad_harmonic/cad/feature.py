@@ -17,7 +17,7 @@ import os
 import FreeCAD as App
 import Part
 
-from ..core import Design, DesignError, rims, run_design
+from ..core import Design, DesignError, ratings, rims, run_design
 from ..core.design import PARAMS
 from ..core.kinematics import wave_generator
 from ..core.teeth import FORMS
@@ -42,6 +42,21 @@ OUTPUTS = [
     ("MeshingOutGap", "App::PropertyLength", "max_meshing_out_gap", "largest gap during meshing-out"),
     ("FitDeviation", "App::PropertyLength", "fit_max_deviation", "largest deviation of the fitted flank"),
 ]
+#: the load figures (core.ratings) at the feature's LoadTorque: property, type, doc
+LOAD_OUTPUTS = [
+    ("RatedTorque", "App::PropertyFloat", "rated torque (N m): the largest torque that keeps every limit"),
+    ("RatedTorqueLimit", "App::PropertyString", "the limit that sets the rated torque"),
+    ("RatchetingTorque", "App::PropertyFloat",
+     "ratcheting torque (N m, upper bound: the wave generator rigid radially)"),
+    ("TorsionalStiffness", "App::PropertyFloat", "mesh stiffness between 9 and 30 N m (N m/rad)"),
+    ("LoadedPairs", "App::PropertyInteger", "tooth pairs carrying load at LoadTorque"),
+    ("MaxToothForce", "App::PropertyFloat", "largest tooth-pair force at LoadTorque (N)"),
+    ("MaxContactPressure", "App::PropertyFloat", "largest Hertz contact pressure at LoadTorque (MPa)"),
+    ("ToothForces", "App::PropertyFloatList",
+     "force of every flexspline tooth pair at LoadTorque (N), tooth 0 at the major axis, clockwise"),
+]
+#: the default LoadTorque of a drive (N m)
+LOAD_TORQUE = 30.0
 #: design keys a ring body's engine result does not depend on (edits recompute only the solids)
 RING_INDEPENDENT = ("face_width", "body_length", "relief")
 #: CAD-only dimensions of the cup and hat bodies (flexbody.PROPORTIONS; 0 = the proportion)
@@ -193,11 +208,18 @@ class HarmonicDrive:
         for name, ftype, _, doc in OUTPUTS:
             if name not in have:
                 obj.addProperty(ftype, name, "Results", doc)
+        if "LoadTorque" not in have:
+            obj.addProperty("App::PropertyFloat", "LoadTorque", "Load",
+                            "torque on the flexspline (N m) of the load figures and the tooth colours")
+            obj.LoadTorque = LOAD_TORQUE
+        for name, ftype, doc in LOAD_OUTPUTS:
+            if name not in have:
+                obj.addProperty(ftype, name, "Load", doc)
         obj.setEditorMode("SketchSignature", 2)
         for name in [o[0] for o in OUTPUTS] + ["Status", "Verdict", "Findings", "TeethInContact",
                                                  "ToothSpaceSketch", "FlexsplineBody", "WaveGeneratorBody",
                                                  "InterferenceVolume", "InterferenceAt", "CircularSplineVolume",
-                                                 "FlexsplineVolume"]:
+                                                 "FlexsplineVolume"] + [o[0] for o in LOAD_OUTPUTS]:
             obj.setEditorMode(name, 1)
             _output(obj, name)
         self._show_form_properties(obj)
@@ -381,7 +403,33 @@ class HarmonicDrive:
         obj.Verdict = verdict.overall
         obj.Findings = [finding.text for finding in verdict.findings]
         obj.TeethInContact = float(f["teeth_in_contact"])
+        load_note = self._load(obj, result, outer)
+        note = "; ".join(n for n in (note, load_note) if n)
         obj.Status = "ok" + (f"; {note}" if note else "")
+
+    def _load(self, obj, result, outer):
+        """The load figures (LOAD_OUTPUTS) at LoadTorque; a note when they cannot be had."""
+        torque = getattr(obj, "LoadTorque", LOAD_TORQUE)
+        try:
+            if not (math.isfinite(torque) and 0 <= torque <= 1e6):
+                raise DesignError("LoadTorque", f"{torque!r}: allowed 0 to 1e6 N m")
+            mesh = ratings.mesh_of(result, outer_diameter=outer)
+            rating = mesh.rating()
+            _, forces = mesh.solve(torque * 1e3)
+            stiffness = mesh.stiffness()
+        except DesignError as exc:
+            for name, ftype, _ in LOAD_OUTPUTS:
+                setattr(obj, name, "" if ftype.endswith("String") else ([] if ftype.endswith("List") else 0))
+            return f"load: {exc}"
+        obj.RatedTorque = (rating["rated_torque"] or 0.0) / 1e3
+        obj.RatedTorqueLimit = rating["limited_by"] or "none below 1e7 N m"
+        obj.RatchetingTorque = (rating["ratcheting_torque"] or 0.0) / 1e3
+        obj.TorsionalStiffness = (stiffness or 0.0) / 1e3
+        obj.LoadedPairs = int((forces > 0).sum())
+        obj.MaxToothForce = float(forces.max())
+        obj.MaxContactPressure = float(ratings.contact_pressure(result.design, mesh.pairs, forces).max())
+        obj.ToothForces = [float(v) for v in forces]
+        return ""
 
 
 def _file_stamp(data):

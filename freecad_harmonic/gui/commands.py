@@ -133,6 +133,18 @@ class FlexsplineStress(_Command):
         Gui.doCommand("hd_stress_figures = hd_stress.run(drive)")
 
 
+class ToothLoads(_Command):
+    icon = "HarmonicDriveStress.svg"
+    menu = "Tooth loads"
+    tip = ("Colour the flexspline's teeth by the force each pair carries at the drive's LoadTorque "
+           "(Load group of its properties): grey idle, blue to red the largest")
+
+    def Activated(self):
+        Gui.doCommand(_drive_line())
+        Gui.doCommand(f"import {GUI}.loadcolours as hd_loads")
+        Gui.doCommand("hd_tooth_loads = hd_loads.show(drive)")
+
+
 class MakeAssembly(_Command):
     icon = "HarmonicDriveAssembly.svg"
     menu = "Assembly"
@@ -170,6 +182,7 @@ COMMANDS = {
     "HarmonicDrive_Optimize": OptimizeTooth,
     "HarmonicDrive_Animate": AnimateMeshing,
     "HarmonicDrive_Stress": FlexsplineStress,
+    "HarmonicDrive_ToothLoads": ToothLoads,
     "HarmonicDrive_Assembly": MakeAssembly,
     "HarmonicDrive_Export": ExportDrive,
 }

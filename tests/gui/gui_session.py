@@ -207,6 +207,27 @@ def main():
         report["stress_drive_status"] = drive.Status
         report["view_stress"] = shot3d("view_stress.png")
         step("stress")
+
+        # the tooth loads: one coloured face per flexspline tooth, seen from the front
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(drive)
+        Gui.runCommand("HarmonicDrive_ToothLoads")
+        loads = __main__.hd_tooth_loads
+        report["tooth_load_faces"] = len(loads.Shape.Faces)
+        report["tooth_load_colours"] = len({tuple(round(v, 3) for v in c[:3]) for c in loads.ViewObject.DiffuseColor})
+        report["tooth_load_forces"] = list(loads.ToothForces)
+        for o in doc.Objects:  # the drive and its tooth loads only
+            if getattr(o, "ViewObject", None) is not None:
+                o.ViewObject.Visibility = o in (drive, loads)
+        Gui.Selection.clearSelection()
+        view = Gui.ActiveDocument.ActiveView
+        view.viewTop()
+        view.fitAll()
+        view.zoomIn()
+        QtGui.QApplication.processEvents()
+        report["view_tooth_loads"] = os.path.join(OUT, "view_tooth_loads.png")
+        view.saveImage(report["view_tooth_loads"], 1200, 900, "White")
+        step("tooth loads")
     except Exception:
         errors.append(traceback.format_exc())
     finally:

@@ -63,8 +63,17 @@ def test_every_command_is_there_and_runs(session):
     assert set(session["commands"]) == {"HarmonicDrive_Create", "HarmonicDrive_Edit",
                                         "HarmonicDrive_EnvelopePlot", "HarmonicDrive_OmegaStudy",
                                         "HarmonicDrive_Animate", "HarmonicDrive_Export", "HarmonicDrive_Optimize",
-                                        "HarmonicDrive_Stress", "HarmonicDrive_Assembly"}
-    assert session["steps"][-1] == "stress"
+                                        "HarmonicDrive_Stress", "HarmonicDrive_Assembly", "HarmonicDrive_ToothLoads"}
+    assert session["steps"][-1] == "tooth loads"
+
+
+def test_tooth_loads_colour_every_flexspline_tooth(session):
+    forces = session["tooth_load_forces"]
+    assert session["tooth_load_faces"] == len(forces) == 200
+    loaded = sum(f > 0 for f in forces)
+    assert 0 < loaded < len(forces)
+    assert session["tooth_load_colours"] >= 10  # grey for the idle teeth, a scale for the loaded ones
+    assert non_background(session["view_tooth_loads"]) > 0.02
 
 
 def test_assembly_command_turns_the_flexspline_at_the_ratio(session):

@@ -1,0 +1,54 @@
+"""The drive's load figures as read-only properties (Load group) and the tooth-load
+view: the forces balance the LoadTorque through the pairs' lever arms, the properties
+follow LoadTorque, a nonsense LoadTorque keeps the shape and says so in Status, and
+the view has one face per flexspline tooth where the kinematics places it."""
+import math
+
+import numpy as np
+import pytest
+
+from .conftest import freecad
+
+App = freecad()
+
+from freecad_harmonic.core import coning, load
+from freecad_harmonic.cad import feature, loadview
+
+
+def test_load_properties_balance_the_torque_and_are_outputs(drive, doc):
+    doc.recompute()
+    result = drive.Proxy.result(drive)
+    d = result.design
+    pairs = load.pairs_at(d, result.outline, coning.working_curves(result))
+    forces = np.array(drive.ToothForces)
+    assert len(forces) == d.z_flex and np.all(forces >= 0)
+    assert np.sum(forces * pairs.arm) == pytest.approx(drive.LoadTorque * 1e3, rel=1e-9)
+    assert drive.MaxToothForce == pytest.approx(forces.max()) and drive.LoadedPairs == int((forces > 0).sum())
+    assert 0 < drive.RatedTorque <= drive.RatchetingTorque / 2 + 1e-9
+    assert drive.RatedTorqueLimit in ("ratcheting", "buckling", "fatigue", "contact")
+    for name, *_ in feature.LOAD_OUTPUTS:
+        assert drive.getEditorMode(name) == ["ReadOnly"]
+    before = drive.MaxToothForce
+    drive.LoadTorque = 2 * drive.LoadTorque
+    doc.recompute()
+    assert drive.MaxToothForce > before
+    volume = drive.Shape.Volume
+    drive.LoadTorque = float("nan")
+    doc.recompute()
+    assert "LoadTorque" in drive.Status and drive.Shape.Volume == pytest.approx(volume)
+    assert drive.ToothForces == []
+
+
+def test_tooth_load_view_has_a_face_per_tooth_where_the_teeth_are(drive, doc):
+    doc.recompute()
+    view = loadview.make(drive)
+    d = drive.Proxy.result(drive).design
+    assert len(view.Shape.Faces) == d.z_flex and view.Shape.isValid()
+    assert list(view.ToothForces) == list(drive.ToothForces)
+    # tooth 0 stands on the major axis (+Y), at the neutral radius plus its own height
+    centre = view.Shape.Faces[0].CenterOfMass
+    assert abs(math.degrees(math.atan2(centre.x, centre.y))) < 360 / d.z_flex / 2
+    assert d.r_m < math.hypot(centre.x, centre.y) < d.r_m + d.w0 + 2.5 * d.module
+    assert centre.z == pytest.approx(drive.FaceWidth.Value + loadview.LIFT)
+    again = loadview.make(drive)
+    assert again.Name == view.Name and len(doc.Objects) == len([o for o in doc.Objects])
