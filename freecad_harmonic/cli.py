@@ -3,6 +3,7 @@
 Bad input exits with status 2 and one line on stderr, never a traceback.
 """
 import argparse
+import math
 import os
 import signal
 import sys
@@ -51,9 +52,36 @@ def _add_design_options(parser):
 
 
 def _add_runner_options(parser):
-    parser.add_argument("--workers", type=int, metavar="N", help="processes evaluating designs (default: all cores)")
+    parser.add_argument("--workers", type=_whole, metavar="N", help="processes evaluating designs (default: all cores)")
     parser.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask cluster instead "
                         "(e.g. tcp://host:8786); the package is sent to workers that lack it")
+
+
+def _finite(text):
+    """A finite number for an option (argparse type): NaN and infinity are refused."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r}: a finite number is needed")
+    return value
+
+
+def _whole(text):
+    """An integer for an option (argparse type), written as one (no 2.7, no 1e3)."""
+    try:
+        return int(text, 10)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+
+
+def _seed(text):
+    """A random seed: an integer from 0 to 2^32 - 1 (numpy's range)."""
+    value = _whole(text)
+    if not 0 <= value < 2 ** 32:
+        raise argparse.ArgumentTypeError(f"{text}: allowed 0 to {2 ** 32 - 1}")
+    return value
 
 
 def _runner(args):
@@ -193,9 +221,9 @@ def _values(args, suffix):
         from .core.study import span as linspace
 
         start, stop, count = span
-        if float(count) != int(float(count)):
+        if count != int(count):
             raise DesignError("range" + suffix, f"{count!r} values: allowed an integer >= 1")
-        return linspace(start, stop, int(float(count)))
+        return linspace(start, stop, int(count))
     return values
 
 
@@ -505,11 +533,11 @@ def parser():
     _add_design_options(sw)
     sw.add_argument("--param", metavar="KEY", help="the parameter to vary (default omega_star)")
     sw.add_argument("--values", nargs="+", metavar="V", help="its values")
-    sw.add_argument("--range", nargs=3, type=float, metavar=("START", "STOP", "N"), help="N values from START to STOP")
+    sw.add_argument("--range", nargs=3, type=_finite, metavar=("START", "STOP", "N"), help="N values from START to STOP")
     sw.add_argument("--param2", metavar="KEY", help="a second parameter: a map")
     sw.add_argument("--values2", nargs="+", metavar="V", help="its values")
-    sw.add_argument("--range2", nargs=3, type=float, metavar=("START", "STOP", "N"), help="N values")
-    sw.add_argument("--omega", type=float, nargs="+", metavar="W",
+    sw.add_argument("--range2", nargs=3, type=_finite, metavar=("START", "STOP", "N"), help="N values")
+    sw.add_argument("--omega", type=_finite, nargs="+", metavar="W",
                     help="omega* values (= --param omega_star --values ...; default "
                          + " ".join(f"{w:g}" for w in DEFAULT_OMEGAS) + ")")
     _add_runner_options(sw)
@@ -525,17 +553,17 @@ def parser():
     opt.add_argument("--goal", default="pairs", choices=["pairs", "range", "depth", "gap", "rated", "stiffness"],
                      help="most tooth pairs in contact, widest contact range, deepest mesh, smallest meshing-out "
                           "gap, largest rated torque, stiffest mesh (K2 between 9 and 30 N m)")
-    opt.add_argument("--min-ratcheting", type=float, metavar="NM", help="ratcheting torque >= this (N m)")
-    opt.add_argument("--min-rated", type=float, metavar="NM", help="rated torque >= this (N m)")
-    opt.add_argument("--min-clearance", type=float, metavar="MM", help="true minimum clearance >= this (default: "
+    opt.add_argument("--min-ratcheting", type=_finite, metavar="NM", help="ratcheting torque >= this (N m)")
+    opt.add_argument("--min-rated", type=_finite, metavar="NM", help="rated torque >= this (N m)")
+    opt.add_argument("--min-clearance", type=_finite, metavar="MM", help="true minimum clearance >= this (default: "
                      "the backlash)")
-    opt.add_argument("--min-tip-clearance", type=float, metavar="M", help="tip clearance at the minor axis >= this "
+    opt.add_argument("--min-tip-clearance", type=_finite, metavar="M", help="tip clearance at the minor axis >= this "
                      "many m (default: the threshold tip_clearance_min)")
-    opt.add_argument("--min-depth", type=float, metavar="M", help="meshing depth >= this many m (default: the "
+    opt.add_argument("--min-depth", type=_finite, metavar="M", help="meshing depth >= this many m (default: the "
                      "threshold depth_min x tooth height)")
-    opt.add_argument("--popsize", type=int, default=10, metavar="K", help="population = K x variables (default 10)")
-    opt.add_argument("--generations", type=int, default=20, metavar="G", help="at most G generations (default 20)")
-    opt.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    opt.add_argument("--popsize", type=_whole, default=10, metavar="K", help="population = K x variables (default 10)")
+    opt.add_argument("--generations", type=_whole, default=20, metavar="G", help="at most G generations (default 20)")
+    opt.add_argument("--seed", type=_seed, default=1, help="random seed, 0 to 2^32 - 1 (default 1)")
     opt.add_argument("--no-polish", action="store_true", help="skip the local polish")
     _add_runner_options(opt)
     opt.set_defaults(func=cmd_optimize)
@@ -560,10 +588,10 @@ def parser():
                                     "the moment balance; writes DIR/report.json and DIR/load.png.")
     _add_design_options(ld)
     ld.add_argument("--torque", default="0:60:13", metavar="START:STOP:N", help="torques in N m (default 0:60:13)")
-    ld.add_argument("--psi", type=float, metavar="DEG", help="wave-generator angle (default 0)")
-    ld.add_argument("--t1", type=float, metavar="NM", help="T1 of K1 (default 15 %% of the largest torque)")
-    ld.add_argument("--t2", type=float, metavar="NM", help="T2 of K2 (default 50 %% of the largest torque)")
-    ld.add_argument("--te-torque", type=float, metavar="NM", help="torque of the transmission error (default T2)")
+    ld.add_argument("--psi", type=_finite, metavar="DEG", help="wave-generator angle (default 0)")
+    ld.add_argument("--t1", type=_finite, metavar="NM", help="T1 of K1 (default 15 %% of the largest torque)")
+    ld.add_argument("--t2", type=_finite, metavar="NM", help="T2 of K2 (default 50 %% of the largest torque)")
+    ld.add_argument("--te-torque", type=_finite, metavar="NM", help="torque of the transmission error (default T2)")
     ld.add_argument("--fem-check", action="store_true",
                     help="check the rim's, the tooth's (at the most loaded pair's contact height) and a cup's or "
                          "hat's tube compliance against CalculiX models (Gmsh and CalculiX needed; 10-40 s)")
@@ -594,10 +622,13 @@ def main(argv=None):
     design the engine refuses, 130 on Ctrl-C, 143 on SIGTERM (nothing is written)."""
     args = parser().parse_args(argv)
     signal.signal(signal.SIGTERM, _terminated)
+    ok = False
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", DesignWarning)
         try:
-            return args.func(args)
+            code = args.func(args)
+            ok = True
+            return code
         except DesignError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
@@ -614,6 +645,21 @@ def main(argv=None):
         except OSError as exc:
             print(f"error: {exc.filename or 'output'}: {exc.strerror or exc}; nothing was written", file=sys.stderr)
             return 2
+        except RecursionError:
+            print("error: input: nested too deeply to read (a design is a few levels deep); nothing was written",
+                  file=sys.stderr)
+            return 2
+        except Exception as exc:  # a case no check foresaw: still one line (FH_TRACEBACK=1 shows the traceback)
+            if os.environ.get("FH_TRACEBACK"):
+                raise
+            import traceback
+
+            where = traceback.extract_tb(exc.__traceback__)[-1]
+            print(f"error: internal: {type(exc).__name__}: {exc} (at {os.path.basename(where.filename)}:"
+                  f"{where.lineno}; nothing was written; please report it)", file=sys.stderr)
+            return 2
         finally:
-            for message in dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, DesignWarning)):
-                print(f"warning: {message}", file=sys.stderr)
+            if ok:  # a refused run says only why it was refused
+                for message in dict.fromkeys(str(w.message) for w in caught
+                                             if issubclass(w.category, DesignWarning)):
+                    print(f"warning: {message}", file=sys.stderr)

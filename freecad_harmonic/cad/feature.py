@@ -17,7 +17,7 @@ import os
 import FreeCAD as App
 import Part
 
-from ..core import Design, DesignError, ratings, rims, run_design
+from ..core import Design, DesignError, bodydims, ratings, rims, run_design
 from ..core.design import PARAMS
 from ..core.kinematics import wave_generator
 from ..core.teeth import FORMS
@@ -149,6 +149,11 @@ class HarmonicDrive:
             obj.ToothForm = list(FORMS)
             obj.ToothForm = "double_arc"
         extra = [("CustomPoints", "App::PropertyFile", "Tooth", "custom tooth outline (.csv, .json or .dxf, mm)"),
+                 ("CustomPointList", "App::PropertyVectorList", "Tooth",
+                  "custom tooth outline as points (mm, pitch frame; z ignored): used instead of CustomPoints "
+                  "when not empty (a design file's inline points)"),
+                 ("CustomMirror", "App::PropertyBool", "Tooth",
+                  "the custom points are one half of a symmetric tooth (tooth axis to root land)"),
                  ("CustomSketch", "App::PropertyLink", "Tooth",
                   "sketch of the flexspline tooth (its XY = the pitch frame: origin on the pitch "
                   "circle, +Y along the tooth axis); used instead of CustomPoints when set"),
@@ -228,7 +233,7 @@ class HarmonicDrive:
         for name, _, _, path in design_properties():
             if path[0] == "tooth":
                 obj.setEditorMode(name, 0 if path[1] == obj.ToothForm else 2)
-        for name in ("CustomPoints", "CustomSketch"):
+        for name in ("CustomPoints", "CustomSketch", "CustomPointList", "CustomMirror"):
             if name in obj.PropertiesList:
                 obj.setEditorMode(name, 0 if obj.ToothForm == "custom" else 2)
 
@@ -272,6 +277,10 @@ class HarmonicDrive:
         if form == "custom":
             if getattr(obj, "CustomSketch", None) is not None:
                 tooth["points"] = sketch_points(obj.CustomSketch)
+            elif getattr(obj, "CustomPointList", None):
+                tooth["points"] = [[v.x, v.y] for v in obj.CustomPointList]
+                if getattr(obj, "CustomMirror", False):
+                    tooth["mirror"] = True
             else:
                 tooth["file"] = obj.CustomPoints
         data["tooth"] = tooth
@@ -386,10 +395,18 @@ class HarmonicDrive:
             # the one message FreeCAD reports; the feature is marked, the shape stays
             raise RuntimeError(f"{obj.Label}: {exc}") from None
         d = result.design
-        outer = rims.outer_diameter(d, value(obj, "OuterDiameter"))
+        try:
+            outer = rims.check_outer(d, result.figures["circular_spline_root_radius"], value(obj, "OuterDiameter"))
+            bodydims.check(d, **body_dimensions(obj)._asdict())
+        except DesignError as exc:
+            obj.Status = f"error: {exc}"
+            raise RuntimeError(f"{obj.Label}: {exc}") from None
         note = update_sketch(obj, result)
         adopt_all(obj)
         solid = shapes.circular_spline(result.pieces, d.z_circular, outer, value(obj, "FaceWidth"))
+        if not (solid.isValid() and len(solid.Solids) == 1 and solid.Volume > 0):
+            obj.Status = "error: the circular spline's solid is not valid (OCC); nothing was changed"
+            raise RuntimeError(f"{obj.Label}: {obj.Status}")
         obj.CircularSplineVolume = shapes.prism_volume(solid, value(obj, "FaceWidth"))
         solid.Placement = obj.Placement
         obj.Shape = solid
@@ -417,7 +434,7 @@ class HarmonicDrive:
             rating = mesh.rating()
             _, forces = mesh.solve(torque * 1e3)
             stiffness = mesh.stiffness()
-        except DesignError as exc:
+        except (DesignError, ValueError, FloatingPointError) as exc:
             for name, ftype, _ in LOAD_OUTPUTS:
                 setattr(obj, name, "" if ftype.endswith("String") else ([] if ftype.endswith("List") else 0))
             return f"load: {exc}"
@@ -587,6 +604,10 @@ def properties_from_design(data, cad=None):
             props[name] = data[path[0]]
     if form == "custom" and "file" in tooth:
         props["CustomPoints"] = tooth["file"]
+    elif form == "custom" and "points" in tooth:  # inline points: the document carries them
+        props["CustomPointList"] = [App.Vector(float(x), float(y), 0.0) for x, y in tooth["points"]]
+        if "mirror" in tooth:
+            props["CustomMirror"] = bool(tooth["mirror"])
     for key in ("outer_diameter",) + tuple(flexbody.PROPORTIONS):
         if key in cad:
             props[camel(key)] = int(cad[key]) if key == "bolts" else float(cad[key])

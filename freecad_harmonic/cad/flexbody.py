@@ -17,42 +17,17 @@ inner face, the z of :mod:`freecad_harmonic.core.coning`.
 
 Dimensions come from PROPORTIONS (fractions of d = m Z_F unless said) when given 0.
 """
-from collections import namedtuple
-
 import numpy as np
 import FreeCAD as App
 import Part
 
-from ..core import coning
+from ..core import bodydims, coning
 from ..core.kinematics import wave_generator
 from . import bodies, shapes
 
-#: default proportions (README, "Flexspline bodies"): fractions of the flexspline
-#: pitch diameter d = m Z_F, counts as numbers
-PROPORTIONS = {
-    "diaphragm_thickness": 0.02,  # t_d: diaphragm (cup) or flange (hat)
-    "hub_diameter": 0.4,      # D_h (cup)
-    "hub_length": 0.08,       # h_h: hub boss outside the diaphragm (cup)
-    "bore_diameter": 0.2,     # D_b: hub bore (cup)
-    "flange_diameter": 1.4,   # D_f (hat)
-    "bolt_diameter": 0.025,   # bolt holes
-    "bolts": 8,               # holes on the bolt circle (cup: mid-hub, hat: mid-flange)
-}
-Dims = namedtuple("Dims", list(PROPORTIONS))
-Dimensions = namedtuple("Dimensions", ["wall_thickness"] + list(PROPORTIONS))
-
-
-def dimensions(design, **given):
-    """Body dimensions (mm; bolts a count): the given ones where > 0, else the
-    proportion x d; the wall t is the design's (core.neutral: the neutral layer is
-    its middle)."""
-    d = design.module * design.z_flex
-    out = {"wall_thickness": design.wall}
-    for key, frac in PROPORTIONS.items():
-        value = given.get(key) or 0
-        out[key] = value if value > 0 else (frac if key == "bolts" else frac * d)
-    out["bolts"] = int(out["bolts"])
-    return Dimensions(**out)
+#: the body dimensions and their rules are core facts (core.bodydims), named here too
+PROPORTIONS, Dims, Dimensions, dimensions = (bodydims.PROPORTIONS, bodydims.Dims, bodydims.Dimensions,
+                                             bodydims.dimensions)
 
 
 def _levels(design, result, rows):
@@ -121,6 +96,7 @@ def flexspline_body(design, result, rows, tooth_curve, progress=0.0, deformed=Tr
     ``rows``: the engine's per-section rows (figures["sections"]) or None;
     ``tooth_curve(outline)``: the B-spline of a tooth outline."""
     dims = dims or dimensions(design)
+    bodydims.check(design, **{k: getattr(dims, k) for k in PROPORTIONS})
     z_f = design.z_flex
     bore = design.bore_offset  # offsets from the neutral layer, whose radius is r_m
     wall = dims.wall_thickness

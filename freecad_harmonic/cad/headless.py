@@ -11,6 +11,7 @@ one ``envelope`` reads, plus the CAD-only keys ``face_width`` and
 """
 import os
 
+from ..core import bodydims, rims
 from ..core.errors import DesignError
 from . import freecad_path
 
@@ -30,14 +31,14 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
     from ..report import files, outputs, profile_export
 
     cad = cad or {}
-    Design.from_dict(data)  # bad input fails here, before FreeCAD starts
-    tooth = data.get("tooth", {})
-    if tooth.get("form") == "custom" and "file" not in tooth:
-        raise DesignError("tooth.file", "build takes a custom tooth from a file (\"file\": path)")
-    for key, value in cad.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= 0 \
-                or value == float("inf"):
-            raise DesignError(key, f"{value!r}: allowed a length >= 0 mm")
+    design = Design.from_dict(data)  # bad input fails here, before FreeCAD starts
+    bodydims.check(design, **{k: v for k, v in cad.items() if k in bodydims.PROPORTIONS})
+    bodydims.check_given({k: v for k, v in cad.items() if k not in bodydims.PROPORTIONS})
+    outer = cad.get("outer_diameter") or 0.0
+    if outer and outer <= 2 * design.r_g:
+        raise DesignError("outer_diameter", f"{outer:g} mm: allowed above the circular spline's pitch diameter "
+                          f"{2 * design.r_g:g} mm and clear of its tooth space (0: the default "
+                          f"{rims.outer_diameter(design):.4g} mm)")
     staging = outputs.Staging(out, list(inputs) + [data.get("tooth", {}).get("file")])
     App = freecad_path.ensure()
     from .feature import make_harmonic_drive, properties_from_design
@@ -50,22 +51,24 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
         props["CheckInterference"] = bool(check_interference)
         obj = make_harmonic_drive(doc, **props)
         if not obj.Status.startswith("ok") or obj.Shape.isNull():
-            raise DesignError("design", obj.Status)
+            raise _status_error(obj.Status)
         result = obj.Proxy.result(obj)
         asm = None
         if make_assembly:
             from . import assembly
             asm = assembly.make_assembly(obj)
             flexspline = wave_generator_body = True
+        parts = [("circular_spline", obj)]
+        for flag, prop, name in ((flexspline, "FlexsplineBody", "flexspline"),
+                                 (wave_generator_body, "WaveGeneratorBody", "wave_generator")):
+            if flag:
+                parts.append((name, doc.getObject(getattr(obj, prop)) if getattr(obj, prop) else None))
+        for name, body in parts:
+            check_solid(name, body)
         with staging as tmp:
             fcstd = os.path.join(tmp, "drive.FCStd")
             doc.saveAs(fcstd)
             written = [fcstd]
-            parts = [("circular_spline", obj)]
-            for flag, prop, name in ((flexspline, "FlexsplineBody", "flexspline"),
-                                     (wave_generator_body, "WaveGeneratorBody", "wave_generator")):
-                if flag:
-                    parts.append((name, doc.getObject(getattr(obj, prop))))
             for name, body in parts:
                 step = os.path.join(tmp, f"{name}.step")
                 body.Shape.exportStep(step)
@@ -101,6 +104,30 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
     return [os.path.join(staging.out, os.path.basename(p)) for p in written]
 
 
+def _status_error(status):
+    """The DesignError of a drive's Status ("error: parameter: message")."""
+    text = status[len("error: "):] if status.startswith("error: ") else status
+    parameter, _, message = text.partition(": ")
+    if not message:
+        return DesignError("design", text or "the drive did not recompute (no reason given)")
+    return DesignError(parameter, message)
+
+
+def check_solid(name, body):
+    """Refuse (one line, before anything is written) a body that is missing or whose
+    shape is not one valid solid of positive volume."""
+    shape = body.Shape if body is not None else None
+    if shape is None or shape.isNull():
+        raise DesignError(name, "the body was not built; nothing was written")
+    if not shape.isValid():
+        raise DesignError(name, "its solid is not valid (OCC's check): the dimensions leave no proper body; "
+                          "nothing was written")
+    if len(shape.Solids) != 1:
+        raise DesignError(name, f"it is {len(shape.Solids)} solids, not one; nothing was written")
+    if not shape.Volume > 0:
+        raise DesignError(name, f"its volume is {shape.Volume:.4g} mm^3; nothing was written")
+
+
 def export_stl(shape, path, module):
     """STL with a chord tolerance of m / 50 (4 um at m = 0.2), far below print resolution."""
     import MeshPart
@@ -133,7 +160,7 @@ def stress(data, cad=None, settings=None, out="out", progress=None, inputs=()):
     try:
         obj = make_harmonic_drive(doc, **properties_from_design(data, cad))
         if not obj.Status.startswith("ok") or obj.Shape.isNull():
-            raise DesignError("design", obj.Status)
+            raise _status_error(obj.Status)
         result = obj.Proxy.result(obj)
         with staging as tmp:
             work = os.path.join(tmp, "calculix")

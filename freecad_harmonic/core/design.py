@@ -8,14 +8,13 @@ Derived values (DESIGN-NOTES, "Radii"):
     a = r_m + w0; ellipse: b solves 4 a E(1 - b^2/a^2) = 2 pi r_m (the neutral
     layer keeps its length); cosine: b = r_m - w0; ratio i = Z_F / (Z_R - Z_F).
 """
-import json
 import math
 import warnings
 from dataclasses import field, make_dataclass
 
 import numpy as np
 
-from . import neutral
+from . import inputs, neutral
 from .errors import DesignError, DesignWarning  # noqa: F401  (DesignWarning is part of this API)
 from .params import Param, check_all
 from .teeth import FORMS, SAMPLING, ToothContext, build_outline, custom
@@ -326,17 +325,12 @@ class Design(_Fields):
 def read_config(path):
     """The design dict of a JSON file (not yet validated); DesignError("config") when
     the file cannot be read or is not a JSON object."""
+    raw = inputs.read_bytes(path, "config", "config")
     try:
-        with open(path, "rb") as fh:
-            raw = fh.read()
-    except OSError as exc:
-        raise DesignError("config", f"cannot read {path}: {exc.strerror}") from None
-    try:
-        data = json.loads(raw.decode("utf-8-sig"))
+        text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise DesignError("config", f"{path} is not UTF-8 text (a design file is JSON, UTF-8)") from None
-    except json.JSONDecodeError as exc:
-        raise DesignError("config", f"{path} is not valid JSON: {exc}") from None
+    data = inputs.parse_json(text, "config", path)
     if not isinstance(data, dict):
         raise DesignError("config", "the design must be a JSON object")
     return data
@@ -368,5 +362,5 @@ def _is_numeric_table(points):
     try:
         np.asarray(points, dtype=float)
         return True
-    except (TypeError, ValueError, OverflowError):
+    except (TypeError, ValueError, OverflowError, RecursionError):
         return False

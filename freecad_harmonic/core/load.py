@@ -39,6 +39,7 @@ neighbours on its rim (:mod:`freecad_harmonic.cad.fem_checks`).
 from collections import namedtuple
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from .clearance import flanks, placed
 from .errors import DesignError
@@ -61,6 +62,25 @@ loaded: how many pairs carry force; max_force (N); pairs: the :class:`Pairs`;
 compliance (mm/N, Z_F)."""
 
 
+#: the longest outline segment (x m) the contact search takes: longer ones are split
+DENSE = 0.02
+
+
+def densified(outline, step):
+    """The outline with every segment longer than ``step`` (mm) split evenly (a polyline
+    tooth of a few corner points has no vertex on its flanks otherwise)."""
+    o = np.asarray(outline, dtype=float)
+    length = np.hypot(*np.diff(o, axis=0).T)
+    parts = np.maximum(1, np.ceil(length / step).astype(int))
+    if parts.max() == 1:
+        return o
+    out = [o[:1]]
+    for a, b, n in zip(o[:-1], o[1:], parts):
+        t = np.arange(1, n + 1)[:, None] / n
+        out.append(a + t * (b - a))
+    return np.vstack(out)
+
+
 def pairs_at(design, outline, curves, progress=0.0, flank="right"):
     """The :class:`Pairs` of every flexspline tooth at wave-generator progress s (rad)
     for the loaded flank ``flank``; ``curves``: working clearance.Curves."""
@@ -69,6 +89,8 @@ def pairs_at(design, outline, curves, progress=0.0, flank="right"):
     phi = 2 * np.pi * k / z - progress
     phi = (phi + np.pi / 2) % np.pi - np.pi / 2  # the wave each tooth is in
     wg = wave_generator(design)
+    original = np.asarray(outline, dtype=float)
+    outline = densified(original, DENSE * design.module)
     left, right = flanks(outline, design.r_m)
     pts = outline[right if flank == "right" else left]
     pose = wg.pose(phi)
@@ -89,8 +111,10 @@ def pairs_at(design, outline, curves, progress=0.0, flank="right"):
     r_root = np.hypot(outline[:, 0], outline[:, 1] + design.r_m).min()
     height = np.hypot(pts[j, 0], pts[j, 1] + design.r_m) - r_root
     radial = np.einsum("ij,ij->i", n, qk) / np.hypot(*qk.T)
-    vertex = (right if flank == "right" else left)[j]
-    kappa = _convex_curvature(outline, vertex) + _curve_curvature(getattr(curves, "full", curves), pk)
+    # the flank's curvature on the outline as given (a split segment would put its turn into one vertex)
+    contact = outline[(right if flank == "right" else left)[j]]
+    vertex = cKDTree(original).query(contact)[1]
+    kappa = _convex_curvature(original, vertex) + _curve_curvature(getattr(curves, "full", curves), pk)
     return Pairs(phi, np.maximum(dist[rows, j], 0.0), arm, alpha, np.maximum(height, 0.0), radial, kappa)
 
 

@@ -21,6 +21,8 @@ point moves out by c_r W, c_r = dD / (2 W) (mm/N). The loads are spread over som
 """
 import math
 
+from .errors import DesignError
+
 #: default outer diameter: 2 (r_G + max(OUTER_MODULES m, OUTER_SHARE r_G))
 OUTER_MODULES = 8.0
 OUTER_SHARE = 0.1
@@ -33,6 +35,22 @@ def outer_diameter(design, given=0.0):
     if given:
         return float(given)
     return 2 * (design.r_g + max(OUTER_MODULES * design.module, OUTER_SHARE * design.r_g))
+
+
+#: the thinnest rim (x m) allowed between the tooth-space root and the outer diameter
+MIN_RIM = 2.0
+
+
+def check_outer(design, r_root, given=0.0):
+    """D_o (mm) of :func:`outer_diameter`, refused in one line when it leaves less than
+    MIN_RIM m of rim outside the tooth-space root r_root (mm)."""
+    outer = outer_diameter(design, given)
+    least = 2 * (r_root + MIN_RIM * design.module)
+    if outer < least:
+        raise DesignError("outer_diameter", f"{outer:g} mm: allowed at least {least:.4g} mm (the tooth-space root "
+                          f"{2 * r_root:.4g} mm plus a rim of {MIN_RIM:g} m each side; 0: the default "
+                          f"{outer_diameter(design):.4g} mm)")
+    return outer
 
 
 def radial_compliance(design, r_root, given=0.0, youngs_modulus=210000.0):

@@ -58,6 +58,10 @@ def _no_main_file():
             main.__file__ = saved
 
 
+#: the most processes a local pool may start, per core of the machine
+MAX_WORKERS_PER_CORE = 4
+
+
 class Runner:
     """``map(fn, items)`` in order; ``fn`` must be a module-level function (it is
     pickled). Use as a context manager: the pool or the client is closed on exit.
@@ -67,8 +71,11 @@ class Runner:
     """
 
     def __init__(self, workers=None, scheduler=None):
-        if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-            raise DesignError("workers", f"{workers!r}: allowed an integer >= 1 (default: all {cores()} cores)")
+        most = MAX_WORKERS_PER_CORE * cores()
+        if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                    or not 1 <= workers <= most):
+            raise DesignError("workers", f"{workers!r}: allowed an integer from 1 to {most} ({MAX_WORKERS_PER_CORE} "
+                              f"per core; default: all {cores()} cores)")
         self.scheduler = scheduler
         self.workers = workers or cores()
         self._pool = self._client = None

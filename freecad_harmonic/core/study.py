@@ -26,6 +26,10 @@ from .runner import Runner
 from .teeth import FORMS
 
 DEFAULT_OMEGAS = (0.8, 1.0, 1.2)
+#: the most designs one study runs, and the time one design takes on one core of the
+#: reference machine (docs/BENCHMARKS.md: about 0.5 s for the default ring)
+MAX_DESIGNS = 20000
+SECONDS_PER_DESIGN = 0.5
 #: every how many points the shapes (envelope, final profile) are kept in a row
 SHAPE_EVERY = 4
 #: the last bits of a float differ between processes and even between two runs in one
@@ -93,8 +97,11 @@ def check_values(design, key, values):
 
 def span(start, stop, count):
     """``count`` evenly spaced values from start to stop (a range option)."""
-    if not isinstance(count, int) or count < 1:
-        raise DesignError("range", f"{count!r} values: allowed an integer >= 1")
+    if not isinstance(count, int) or not 1 <= count <= MAX_DESIGNS:
+        raise DesignError("range", f"{count!r} values: allowed an integer from 1 to {MAX_DESIGNS} (about "
+                          f"{MAX_DESIGNS * SECONDS_PER_DESIGN / 3600:.0f} core-hours at {SECONDS_PER_DESIGN} s a design)")
+    if not (math.isfinite(float(start)) and math.isfinite(float(stop))):
+        raise DesignError("range", f"{start!r} to {stop!r}: finite numbers are needed")
     return np.linspace(float(start), float(stop), count).tolist()
 
 
@@ -262,6 +269,11 @@ def run(design, param, values, param2=None, values2=None, limits=None, runner=No
         if param2 == param:
             raise DesignError("param2", f"{param2!r} is already the first parameter")
         values2 = check_values(design, param2, values2 or [])
+    total = len(values) * (len(values2) if param2 is not None else 1)
+    if total > MAX_DESIGNS:
+        raise DesignError("values", f"{total} designs: a study runs at most {MAX_DESIGNS} (about "
+                          f"{total * SECONDS_PER_DESIGN / 3600:.1f} core-hours asked at {SECONDS_PER_DESIGN} s a "
+                          "design); split it")
     base = design.to_dict()
     tasks = []
     for v2 in (values2 if param2 is not None else [None]):

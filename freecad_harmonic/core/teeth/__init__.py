@@ -79,7 +79,38 @@ def check_outline(outline, ctx, name):
     if t.min() < -half * (1 + 1e-9) or t.max() > half * (1 + 1e-9):
         outline = _trim_to_pitch(outline, ctx, half, name)
     _check_simple(outline, name)
+    _check_tooth_shape(outline, ctx, name)
     return outline
+
+
+#: what makes an outline a tooth (multiples of m): it rises at least RISE above both of
+#: its ends, it is at most TALLEST tall, and it reaches within REACH of the pitch circle
+RISE = 0.1
+TALLEST = 6.0
+REACH = 1.5
+
+
+def _check_tooth_shape(outline, ctx, name):
+    """Refuse an outline that is not a tooth (see RISE, TALLEST, REACH); the outline is
+    in the pitch frame (origin on the pitch circle r_F)."""
+    m = ctx.module
+    radius = np.hypot(outline[:, 0], outline[:, 1] + ctx.r_m)
+    rise = radius.max() - max(radius[0], radius[-1])
+    if rise < RISE * m:
+        raise DesignError(name, f"not a tooth: the outline rises {rise * 1e3:.3g} um above its ends (its points lie "
+                          f"on or near one line or curve away from the flexspline centre); a tooth rises by about "
+                          f"2 m = {2 * m:g} mm between its root lands")
+    height = radius.max() - radius.min()
+    if height > TALLEST * m:
+        raise DesignError(name, f"the tooth is {height:.4g} mm tall: allowed at most {TALLEST:g} m = {TALLEST * m:g} mm "
+                          f"(module {m:g} mm; a strain wave gear's tooth is about 2 m tall)")
+    r_f = ctx.r_m  # the pitch frame: the outline's centre distance is the pitch radius
+    if radius.max() < r_f - REACH * m or radius.min() > r_f + REACH * m:
+        where = "below" if radius.max() < r_f else "above"
+        gap = (r_f - radius.max()) if where == "below" else (radius.min() - r_f)
+        raise DesignError(name, f"the tooth lies wholly {gap:.4g} mm {where} the pitch circle: its points are in the "
+                          f"pitch frame (origin on the pitch circle r_F = {r_f:g} mm, +y along the tooth axis), "
+                          f"and the tooth must reach within {REACH:g} m of it")
 
 
 def _trim_to_pitch(outline, ctx, half, name):

@@ -13,19 +13,18 @@ DesignError naming ``tooth.file``, with the line number where there is one.
   SPLINE entities of the model space, flattened within ``tol`` mm and chained end to
   end into one open outline.
 """
-import json
 import os
 
 import numpy as np
 
+from .. import inputs
 from ..errors import DesignError
 
 KEY = "tooth.file"
 
 
 def _text(path):
-    with open(path, "rb") as fh:
-        data = fh.read()
+    data = inputs.read_bytes(path, KEY, "outline")
     if b"\0" in data:
         raise DesignError(KEY, f"{path} is a binary file, not a text outline")
     try:
@@ -35,11 +34,7 @@ def _text(path):
 
 
 def read_json(path):
-    try:
-        data = json.loads(_text(path))
-    except json.JSONDecodeError as exc:
-        raise DesignError(KEY, f"{path} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") \
-            from None
+    data = inputs.parse_json(_text(path), KEY, path)
     if isinstance(data, dict):
         if "points" not in data:
             raise DesignError(KEY, f"{path}: a JSON object needs a 'points' list")
@@ -95,10 +90,16 @@ def read_dxf(path, tol):
         from ezdxf import path as dxf_path
     except ImportError:
         raise DesignError(KEY, "reading DXF needs ezdxf (Debian: apt-get install python3-ezdxf)") from None
+    inputs.check_file(path, KEY, "dxf")
+    with open(path, "rb") as fh:
+        if fh.read(22).startswith(b"AutoCAD Binary DXF"):
+            raise DesignError(KEY, f"{path} is a binary DXF: save it as an ASCII DXF (R12 or later)")
     try:
         doc = ezdxf.readfile(path)
-    except (IOError, ezdxf.DXFStructureError) as exc:
+    except (IOError, ezdxf.DXFError) as exc:
         raise DesignError(KEY, f"{path} is not a readable DXF file: {exc}") from None
+    except Exception as exc:  # ezdxf's parser on a file that is not DXF at all
+        raise DesignError(KEY, f"{path} is not a readable DXF file ({type(exc).__name__}: {exc})") from None
     pieces = []
     for entity in doc.modelspace():
         kind = entity.dxftype()
@@ -155,8 +156,7 @@ def load_points(path, tol):
     """The points of an outline file (see the module docstring)."""
     if not isinstance(path, str) or not path:
         raise DesignError(KEY, "must be the path of a .csv, .json or .dxf file")
-    if not os.path.isfile(path):
-        raise DesignError(KEY, f"no such file: {path}")
+    inputs.check_file(path, KEY, "dxf" if path.lower().endswith(".dxf") else "outline")
     ext = os.path.splitext(path)[1].lower()
     try:
         if ext == ".json":

@@ -1,0 +1,91 @@
+"""Body keys and odd properties on the FreeCAD side: every body key checked before
+anything is built (one line, exit 2, nothing written), invalid solids never written,
+inline custom points built and carried by the document, and a saved drive whose
+properties were edited to nonsense keeps its last good shape with the reason in
+Status."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from .conftest import freecad
+
+App = freecad()
+
+from freecad_harmonic.cad import feature  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def build(tmp_path, design, *extra):
+    cfg = tmp_path / "design.json"
+    cfg.write_text(json.dumps(design))
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "build", "--config", str(cfg), "--out", str(out),
+                           *extra], cwd=ROOT, capture_output=True, text=True, timeout=600)
+    return proc, out
+
+
+@pytest.mark.parametrize("design, starts", [
+    ({"outer_diameter": 1}, "outer_diameter"),
+    ({"outer_diameter": 40.5}, "outer_diameter"),
+    ({"body_type": "cup", "bore_diameter": 30, "hub_diameter": 10}, "bore_diameter"),
+    ({"body_type": "cup", "hub_diameter": 45}, "hub_diameter"),
+    ({"body_type": "cup", "bolts": 2.7}, "bolts"),
+    ({"body_type": "cup", "bolts": 40, "bolt_diameter": 2}, "bolts"),
+    ({"body_type": "hat", "flange_diameter": 41}, "flange_diameter"),
+    ({"body_type": "cup", "diaphragm_thickness": 50}, "diaphragm_thickness"),
+])
+def test_body_keys_are_refused_in_one_line_and_nothing_is_written(tmp_path, design, starts):
+    proc, out = build(tmp_path, design, "--flexspline")
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"error: {starts}: "), proc.stderr
+    assert "Traceback" not in proc.stderr and not out.exists()
+
+
+def test_inline_custom_points_are_built_and_carried_by_the_document(tmp_path):
+    with open(os.path.join(ROOT, "docs", "examples", "straight.json")) as fh:
+        design = json.load(fh)
+    proc, out = build(tmp_path, design)
+    assert proc.returncode == 0, proc.stderr
+    doc = App.openDocument(str(out / "drive.FCStd"))
+    try:
+        drive = doc.getObject("HarmonicDrive")
+        got = [c for v in drive.CustomPointList for c in (v.x, v.y)]
+        assert got == pytest.approx([c for p in design["tooth"]["points"] for c in p])
+        drive.touch()
+        doc.recompute()
+        assert drive.Status.startswith("ok") and drive.Shape.isValid()
+    finally:
+        App.closeDocument(doc.Name)
+
+
+@pytest.mark.parametrize("prop, bad", [("OmegaStar", float("nan")), ("Bolts", -3), ("BoltDiameter", 30.0),
+                                       ("OuterDiameter", 40.5), ("LoadTorque", float("inf"))])
+def test_nonsense_properties_keep_the_last_good_shape(tmp_path, prop, bad):
+    doc = App.newDocument("nonsense")
+    try:
+        drive = feature.make_harmonic_drive(doc, BodyType="cup", ShowFlexspline=True)
+        assert drive.Status.startswith("ok")
+        path = str(tmp_path / "drive.FCStd")
+        doc.saveAs(path)
+        volume = drive.Shape.Volume
+        name = doc.Name
+    finally:
+        App.closeDocument(doc.Name)
+    doc = App.openDocument(path)
+    try:
+        drive = doc.getObject("HarmonicDrive")
+        setattr(drive, prop, bad)
+        doc.recompute()
+        assert "error" in drive.Status or "load:" in drive.Status, drive.Status
+        assert drive.Shape.Volume == pytest.approx(volume)
+        doc.save()  # the document still saves and reopens
+    finally:
+        App.closeDocument(doc.Name)
+    doc = App.openDocument(path)
+    App.closeDocument(doc.Name)
+    assert name
