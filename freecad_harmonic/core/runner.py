@@ -189,7 +189,9 @@ class Runner:
 def _ship_package(client):
     """Make this package importable on the cluster's workers: where a worker cannot
     import it, upload it (a zip of freecad_harmonic, added to the worker's path)."""
-    missing = client.run(_lacks_package)
+    # the question goes as a builtin (eval) and a string: a function of this package
+    # would be sent by reference to its module, which such a worker cannot import
+    missing = client.run(eval, LACKS_PACKAGE)
     if not any(missing.values()):
         return
     import shutil
@@ -202,9 +204,5 @@ def _ship_package(client):
         client.upload_file(path)
 
 
-def _lacks_package():
-    try:
-        import freecad_harmonic.core.study  # noqa: F401
-        return False
-    except ImportError:
-        return True
+#: evaluated on each worker: True where this package cannot be imported
+LACKS_PACKAGE = "__import__('importlib.util').util.find_spec('freecad_harmonic') is None"

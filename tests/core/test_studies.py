@@ -17,6 +17,7 @@ from freecad_harmonic.core import Design, DesignError, run_design
 from freecad_harmonic.core.design import DesignWarning
 from freecad_harmonic.core import optimize as opt
 from freecad_harmonic.core import study, verdict
+from freecad_harmonic.core import runner as runner_module
 from freecad_harmonic.core.runner import Cancelled, Runner
 from freecad_harmonic.core.verify import PENETRATION
 
@@ -262,3 +263,43 @@ def test_optimize_cli_writes_a_design_that_envelope_accepts(tmp_path):
     report = json.loads((tmp_path / "env" / "report.json").read_text())
     assert report["verdict"]["overall"] in ("good", "warnings")
     assert report["figures"]["min_clearance"] >= 0
+
+
+def test_dask_workers_that_lack_the_package_get_it_shipped(tmp_path):
+    """A scheduler and a worker started from another folder, without this checkout on
+    their path: the worker cannot import the package until the runner uploads it; the
+    rows are then those of a local run."""
+    pytest.importorskip("distributed", reason="python3-distributed is not installed")
+    import socket
+    import time
+
+    from distributed import Client
+
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    port = sock.getsockname()[1]
+    sock.close()
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    quiet = dict(cwd=str(tmp_path), env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    address = f"tcp://127.0.0.1:{port}"
+    scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                  "--port", str(port), "--dashboard-address", ":0"], **quiet)
+    worker = None
+    try:
+        time.sleep(2)
+        worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1",
+                                   "--nworkers", "1", "--no-dashboard"], **quiet)
+        with Client(address, timeout=30) as raw:
+            raw.wait_for_workers(1, timeout=60)
+            assert all(raw.run(eval, runner_module.LACKS_PACKAGE).values())  # it cannot import the package
+        values = [0.95, 1.05]
+        with Runner(scheduler=address) as r:
+            remote = study.run(Design(), "omega_star", values, runner=r, shapes=False)
+        with Runner(workers=1) as r:
+            local = study.run(Design(), "omega_star", values, runner=r, shapes=False)
+        assert remote.rows == local.rows
+    finally:
+        for proc in (worker, scheduler):
+            if proc is not None:
+                proc.terminate()
+                proc.wait(timeout=30)
