@@ -171,3 +171,26 @@ def sweep(design, outline, curves, steps=None, refine=True, corners=None):
         ranges[name] = ([float(np.degrees(phi[touch].min())), float(np.degrees(phi[touch].max()))]
                         if touch.any() else [None, None])
     return Sweep(phi, left, right, worst, at, theta, found_pairs, ranges, left_vertex, right_vertex)
+
+
+def given_minimum(design, simple, given, curves, slack):
+    """(smallest clearance (mm), at phi (rad)) of the outline ``given`` against all the
+    curves, where ``simple`` is a simplification of it within slack / 2 mm: every
+    point of ``given`` lies within slack / 2 of ``simple``, so its clearance at any phi
+    is at least that of ``simple`` less slack / 2; ``given`` is therefore swept
+    exactly only at the sampled angles where ``simple`` comes within slack of its own
+    smallest clearance, and refined over continuous phi around the best of them."""
+    wg = wave_generator(design)
+    full = getattr(curves, "full", curves)
+    phi = np.linspace(-np.pi / 2, np.pi / 2, design.steps)
+    rough = smallest(full, simple, wg, phi)
+    near = phi[rough <= rough.min() + slack]
+    exact = smallest(full, given, wg, near)
+    k = int(np.argmin(exact))
+    worst, at = float(exact[k]), float(near[k])
+    step = phi[1] - phi[0]
+    res = minimize_scalar(lambda f: smallest(full, given, wg, f)[0], bounds=(max(at - step, -np.pi / 2),
+                          min(at + step, np.pi / 2)), method="bounded", options={"xatol": 1e-7})
+    if res.fun < worst:
+        worst, at = float(res.fun), float(res.x)
+    return worst, at

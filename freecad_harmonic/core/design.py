@@ -19,6 +19,12 @@ from .errors import DesignError, DesignWarning  # noqa: F401  (DesignWarning is 
 from .params import Param, check_all
 from .teeth import FORMS, SAMPLING, ToothContext, build_outline, custom
 
+#: custom outlines of more points than this are simplified within SIMPLIFY m (the
+#: engine's penetration limit is 2.5e-4 m: the simplification moves a flank by a
+#: tenth of it at most, and the outline as given is checked exactly afterwards)
+SIMPLIFY_ABOVE = 2000
+SIMPLIFY = 2.5e-5
+
 #: the window of omega* that the envelope-simulation literature recommends; outside
 #: it the design is allowed but warned about
 OMEGA_WINDOW = (0.8, 1.2)
@@ -213,6 +219,7 @@ class Design(_Fields):
                           "expect interference (below) or a risk of jumping (above)", DesignWarning, stacklevel=4)
         # the outline in the neutral-layer frame: the pitch-frame outline lifted by e
         object.__setattr__(self, "_outline", pitch + [0.0, layer.e])
+        object.__setattr__(self, "_given", None if self._dense is None else self._dense + [0.0, layer.e])
 
     # ---- derived values -----------------------------------------------------------
     @property
@@ -310,9 +317,26 @@ class Design(_Fields):
         return self._outline.copy()
 
     def _build_outline(self):
+        """The checked outline (pitch frame); a custom outline of more than
+        SIMPLIFY_ABOVE points is simplified within SIMPLIFY m (Douglas-Peucker, shapely),
+        the outline as given kept for the exact check (:meth:`given_outline`)."""
         form = self.tooth["form"]
         params = {k: v for k, v in self.tooth.items() if k != "form"}
-        return build_outline(self.tooth_context(), form, params)
+        outline = build_outline(self.tooth_context(), form, params)
+        object.__setattr__(self, "_dense", None)
+        if form == "custom" and len(outline) > SIMPLIFY_ABOVE:
+            from shapely.geometry import LineString
+
+            simple = np.asarray(LineString(outline).simplify(SIMPLIFY * self.module, preserve_topology=True).coords)
+            if len(simple) < len(outline):
+                object.__setattr__(self, "_dense", outline)
+                outline = simple
+        return outline
+
+    def given_outline(self):
+        """The custom outline as given (neutral frame, mm) when the engine runs a
+        simplified one (:meth:`_build_outline`), else None."""
+        return None if self._given is None else self._given.copy()
 
     def derived(self):
         n = self.neutral

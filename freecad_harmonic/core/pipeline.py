@@ -19,9 +19,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import coning, envelope, fitting, profile, verify, workshop
+from . import clearance, coning, envelope, fitting, profile, verify, workshop
 from . import verdict as verdicts
 from .envelope import Boundary
+from .design import SIMPLIFY
 from .errors import DesignError, Refusal
 from .figures import meshing_figures
 from .kinematics import TabulatedPose, place, wave_generator
@@ -171,6 +172,7 @@ def run_design(design, progress=None):
     """
     if design.sections == 1 and design.generating_section <= 0:
         result = _run_section(design, progress)
+        _check_given(result)
         result.figures["workshop"] = _workshop(result)
         if design.omega_band and design.body_type == "ring":
             result.figures["band"] = _band(design)
@@ -194,6 +196,30 @@ def run_design(design, progress=None):
 #: the engine tries again with rays multiplied by each of these, within the memory
 #: budget, before it refuses
 MORE_RAYS = (2, 4)
+
+
+def _check_given(result):
+    """A simplified custom outline (Design.given_outline): the outline as given held
+    exactly against the final curves (:func:`.clearance.given_minimum`); its smallest
+    clearance is the design's when smaller, and figures["given_outline"] says what was
+    done; a penetration beyond the engine's limit is refused."""
+    given = result.design.given_outline()
+    if given is None:
+        return
+    d = result.design
+    tol = SIMPLIFY * d.module
+    worst, at = clearance.given_minimum(d, result.outline, given, coning.working_curves(result), 2 * tol)
+    f = result.figures
+    f["given_outline"] = {"points_given": int(len(given)), "points_used": int(len(result.outline)),
+                          "tolerance": tol, "min_clearance": worst}
+    if worst < f["min_clearance"]:
+        f["min_clearance"] = worst
+        f["min_clearance_phi_deg"] = float(np.degrees(at))
+    limit = verify.PENETRATION * d.module
+    if worst < -limit:
+        raise Refusal("tooth", f"the outline as given ({len(given)} points) penetrates the circular spline by "
+                      f"{-worst * 1e3:.3g} um (allowed {limit * 1e3:.3g} um) where its simplified "
+                      f"{len(result.outline)} points did not", "interference")
 
 
 def _workshop(result):

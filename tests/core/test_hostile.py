@@ -128,3 +128,53 @@ def test_the_outline_readers_take_garbage_as_one_error(tmp_path, data, ext):
         load_points(str(path), 1e-4)
     except DesignError as exc:
         assert "\n" not in str(exc)
+
+
+def _bump(n):
+    import numpy as np
+
+    x = np.linspace(-0.3, 0.3, n)
+    return np.column_stack([x, 0.16 * np.cos(np.pi * x / 0.6) ** 2 * 2 - 0.18])
+
+
+def test_a_10000_line_dxf_chains_in_any_order_and_sense(tmp_path):
+    import ezdxf
+    import numpy as np
+
+    from freecad_harmonic.core.teeth.readers import read_dxf
+
+    pts = _bump(10001)
+    doc = ezdxf.new()
+    msp = doc.modelspace()
+    rng = np.random.default_rng(7)
+    for i in rng.permutation(10000):
+        a, b = (pts[i], pts[i + 1]) if rng.random() < 0.5 else (pts[i + 1], pts[i])
+        msp.add_line(tuple(a), tuple(b))
+    msp.add_line((0.3, -0.18), (0.3, -0.18))  # a zero-length LINE adds nothing
+    path = tmp_path / "lines.dxf"
+    doc.saveas(path)
+    out = np.array(read_dxf(str(path), 1e-4))
+    assert np.allclose(out, pts) or np.allclose(out, pts[::-1])
+    msp.add_circle((0.0, 0.5), 0.05)  # a stray closed curve is named, not "a gap"
+    doc.saveas(path)
+    with pytest.raises(DesignError, match="closed curve"):
+        read_dxf(str(path), 1e-4)
+
+
+def test_a_dense_outline_is_simplified_and_the_given_one_checked_exactly():
+    """2500 points (over SIMPLIFY_ABOVE): the engine runs a simplification within
+    SIMPLIFY m; the outline as given is held against the final curves, and that
+    figure equals the exact sweep of every given point (clearance.sweep, a second
+    method) to 1e-9 mm."""
+    from freecad_harmonic.core import clearance, coning, run_design
+    from freecad_harmonic.core.design import SIMPLIFY, SIMPLIFY_ABOVE
+
+    given = _bump(2500)
+    d = Design.from_dict({"tooth": {"form": "custom", "points": given.tolist()}})
+    assert len(d.outline()) < SIMPLIFY_ABOVE < len(d.given_outline())
+    r = run_design(d)
+    g = r.figures["given_outline"]
+    assert g["points_given"] == 2500 and g["tolerance"] == pytest.approx(SIMPLIFY * d.module)
+    brute = clearance.sweep(d, d.given_outline(), coning.working_curves(r)).min_clearance
+    assert g["min_clearance"] == pytest.approx(brute, abs=1e-9)
+    assert r.figures["min_clearance"] <= g["min_clearance"] + 1e-15

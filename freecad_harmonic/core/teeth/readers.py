@@ -117,38 +117,45 @@ def read_dxf(path, tol):
 
 
 def chain(pieces, path, gap=None):
-    """One open polyline from pieces that meet end to end (in any order and sense)."""
+    """One open polyline from pieces that meet end to end (in any order and sense).
+
+    The piece ends are matched through a k-d tree (scipy's cKDTree): O(n log n) in the
+    number of pieces, so a DXF of 10,000 LINEs chains in well under a second."""
+    from scipy.spatial import cKDTree
+
     size = max(np.ptp(np.vstack(pieces), axis=0).max(), 1e-12)
     gap = gap or 1e-6 * size
-    ends = [(p[0], p[-1]) for p in pieces]
-
-    def free(end):
-        """How many other piece ends touch this point."""
-        return sum(np.hypot(*(end - e)) <= gap for pair in ends for e in pair) - 1
-
-    starts = [i for i, (a, b) in enumerate(ends) if free(a) == 0 or free(b) == 0]
-    if len(pieces) > 1 and len(starts) != 2:
-        raise DesignError(KEY, f"{path}: its {len(pieces)} curves do not join into one open outline "
-                          f"({len(starts)} loose ends; they must meet end to end within {gap:.2g} mm)")
-    first = starts[0] if starts else 0
-    seq = pieces[first] if free(ends[first][0]) == 0 or len(pieces) == 1 else pieces[first][::-1]
-    used = {first}
-    out = [seq]
-    while len(used) < len(pieces):
-        tail = out[-1][-1]
-        for i, p in enumerate(pieces):
-            if i in used:
-                continue
-            if np.hypot(*(p[0] - tail)) <= gap:
-                out.append(p[1:])
-                break
-            if np.hypot(*(p[-1] - tail)) <= gap:
-                out.append(p[::-1][1:])
-                break
-        else:
-            raise DesignError(KEY, f"{path}: its curves do not join into one open outline "
-                              f"(a gap after ({tail[0]:.6g}, {tail[1]:.6g}))")
+    pieces = [p for p in pieces if np.ptp(p, axis=0).max() > gap] or pieces[:1]  # zero-length LINEs add nothing
+    for p in pieces:
+        if len(pieces) > 1 and np.hypot(*(p[-1] - p[0])) <= gap:
+            raise DesignError(KEY, f"{path}: a closed curve (a CIRCLE or a closed polyline around "
+                              f"({p[:, 0].mean():.6g}, {p[:, 1].mean():.6g})) is not part of an open tooth outline: "
+                              "delete it")
+    n = len(pieces)
+    ends = np.array([end for p in pieces for end in (p[0], p[-1])])  # end 2i: start of i, 2i + 1: its end
+    tree = cKDTree(ends)
+    touching = [[j for j in tree.query_ball_point(e, gap) if j // 2 != k // 2] for k, e in enumerate(ends)]
+    loose = [k for k in range(2 * n) if not touching[k]]
+    if n > 1 and len(loose) != 2:
+        raise DesignError(KEY, f"{path}: its {n} curves do not join into one open outline "
+                          f"({len(loose)} loose ends; they must meet end to end within {gap:.2g} mm)")
+    first = loose[0] if loose else 0
+    out, used, end = [], set(), first
+    while True:
+        i = end // 2
         used.add(i)
+        seq = pieces[i] if end % 2 == 0 else pieces[i][::-1]
+        out.append(seq if not out else seq[1:])
+        tail = end ^ 1  # the other end of this piece
+        nxt = [j for j in touching[tail] if j // 2 not in used]
+        if not nxt:
+            break
+        end = nxt[0]
+    if len(used) < n:
+        tail = out[-1][-1]
+        raise DesignError(KEY, f"{path}: its curves do not join into one open outline "
+                          f"(a gap after ({tail[0]:.6g}, {tail[1]:.6g}); {n - len(used)} curves are not on the chain: "
+                          "a stray entity, a closed CIRCLE, or a branch)")
     return np.vstack(out)
 
 
