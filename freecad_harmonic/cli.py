@@ -9,6 +9,7 @@ import signal
 import sys
 import warnings
 
+from .core import interrupts
 from .core.design import PARAMS, Design, DesignWarning, read_config
 from .core.errors import DesignError
 from .core.study import DEFAULT_OMEGAS
@@ -613,15 +614,14 @@ def parser():
     return top
 
 
-def _terminated(signum, frame):
-    raise SystemExit(128 + signum)
 
 
 def main(argv=None):
     """Run one command; every failure is one line on stderr: 2 for bad input or a
     design the engine refuses, 130 on Ctrl-C, 143 on SIGTERM (nothing is written)."""
     args = parser().parse_args(argv)
-    signal.signal(signal.SIGTERM, _terminated)
+    signal.signal(signal.SIGTERM, interrupts.handler)
+    signal.signal(signal.SIGINT, interrupts.handler)
     ok = False
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", DesignWarning)

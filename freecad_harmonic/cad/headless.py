@@ -11,7 +11,7 @@ one ``envelope`` reads, plus the CAD-only keys ``face_width`` and
 """
 import os
 
-from ..core import bodydims, rims
+from ..core import bodydims, interrupts, rims
 from ..core.errors import DesignError
 from . import freecad_path
 
@@ -50,6 +50,7 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
         props["ShowWaveGenerator"] = bool(wave_generator_body)
         props["CheckInterference"] = bool(check_interference)
         obj = make_harmonic_drive(doc, **props)
+        interrupts.check()  # a signal FreeCAD's recompute swallowed
         if not obj.Status.startswith("ok") or obj.Shape.isNull():
             raise _status_error(obj.Status)
         result = obj.Proxy.result(obj)
@@ -65,6 +66,7 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
                 parts.append((name, doc.getObject(getattr(obj, prop)) if getattr(obj, prop) else None))
         for name, body in parts:
             check_solid(name, body)
+        interrupts.check()
         with staging as tmp:
             fcstd = os.path.join(tmp, "drive.FCStd")
             doc.saveAs(fcstd)
@@ -159,6 +161,7 @@ def stress(data, cad=None, settings=None, out="out", progress=None, inputs=()):
     doc = App.newDocument("HarmonicDriveStress")
     try:
         obj = make_harmonic_drive(doc, **properties_from_design(data, cad))
+        interrupts.check()  # a signal FreeCAD's recompute swallowed
         if not obj.Status.startswith("ok") or obj.Shape.isNull():
             raise _status_error(obj.Status)
         result = obj.Proxy.result(obj)

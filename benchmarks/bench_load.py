@@ -1,0 +1,58 @@
+"""Load analysis timings: the torque curve, the rating, the transmission error over
+one mesh period and a turn, the CalculiX compliance checks, and the dense-outline
+path. Prints its figures (median of runs); record them with machine and date in
+docs/BENCHMARKS.md.
+
+    /usr/bin/python3 benchmarks/bench_load.py
+"""
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from freecad_harmonic.core import Design, coning, load, ratings, run_design  # noqa: E402
+
+
+def median_time(fn, runs):
+    times = []
+    for _ in range(runs):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def main():
+    r = run_design(Design())
+    d, curves = r.design, coning.working_curves(r)
+    torques = np.linspace(0, 60000, 13)
+    print(f"torque curve, 13 torques at one psi: {median_time(lambda: load.torque_curve(d, r.outline, curves, torques), 7):.3f} s")
+    print(f"rating (ratcheting, fatigue, contact by bisection): "
+          f"{median_time(lambda: ratings.mesh_of(r).rating(), 5):.3f} s")
+    print(f"transmission error, 61 positions over one mesh period: "
+          f"{median_time(lambda: load.transmission_error(d, r.outline, curves, 30000.0), 3):.2f} s")
+    print(f"transmission error, 181 positions: "
+          f"{median_time(lambda: load.transmission_error(d, r.outline, curves, 30000.0, count=181), 1):.2f} s")
+    dense = np.linspace(-0.3, 0.3, 10001)
+    pts = np.column_stack([dense, 0.32 * np.cos(np.pi * dense / 0.6) ** 2 - 0.18]).tolist()
+    dd = Design.from_dict({"tooth": {"form": "custom", "points": pts}})
+    print(f"run_design of a 10,001-point custom outline (simplified to {len(dd.outline())} points, the given one "
+          f"checked): {median_time(lambda: run_design(dd), 3):.2f} s")
+    try:
+        from freecad_harmonic.cad import fem_checks
+    except ImportError:
+        return
+    cup = run_design(Design(body_type="cup"))
+    root = cup.figures["circular_spline_root_radius"]
+    for name, fn in (("rim", lambda: fem_checks.rim_check(cup.design, root)),
+                     ("tube", lambda: fem_checks.tube_check(cup.design)),
+                     ("tooth", lambda: fem_checks.tooth_check(cup.design, cup.outline))):
+        print(f"FEM check {name}: {median_time(fn, 1):.1f} s")
+
+
+if __name__ == "__main__":
+    main()
