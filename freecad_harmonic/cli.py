@@ -140,6 +140,11 @@ def design_from_args(args, extra_keys=()):
     Keys in ``extra_keys`` (CAD-only parameters) are split off and returned apart.
     """
     data = read_config(args.config) if args.config else {}
+    tooth = data.get("tooth")
+    if isinstance(tooth, dict) and isinstance(tooth.get("file"), str) and tooth["file"] \
+            and not os.path.isabs(tooth["file"]):
+        # a tooth file named in a design file is relative to that file, as a reader of it expects
+        data["tooth"] = dict(tooth, file=os.path.join(os.path.dirname(os.path.abspath(args.config)), tooth["file"]))
     extra = {k: data.pop(k) for k in list(data) if k in extra_keys}
     for p in PARAMS:
         value = getattr(args, p.key)
@@ -445,6 +450,9 @@ def cmd_load(args):
     mesh = ratings.mesh_of(result, progress, settings, outer)
     rating = mesh.rating()
     pressure = [float(ratings.contact_pressure(d, c.pairs, c.forces).max()) for c in curve]
+    lost = None
+    if rating["rated_torque"]:
+        lost = load.lost_motion(d, result.outline, curves, load.LOST_MOTION_SHARE * rating["rated_torque"], progress)
     arcsec = 180 * 3600 / math.pi
     nm = {k: (v / 1e3 if v is not None else None) for k, v in rating["limits"].items()}
     report = {
@@ -466,6 +474,9 @@ def cmd_load(args):
         "rating": {"rated_torque_Nm": rating["rated_torque"] / 1e3 if rating["rated_torque"] is not None else None,
                    "limited_by": rating["limited_by"], "limits_Nm": nm,
                    "ratcheting_torque_Nm": rating["ratcheting_torque"] / 1e3 if rating["ratcheting_torque"] else None,
+                   "lost_motion_arcmin": lost * arcsec / 60 if lost is not None else None,
+                   "lost_motion_at_Nm": (load.LOST_MOTION_SHARE * rating["rated_torque"] / 1e3
+                                         if rating["rated_torque"] else None),
                    "rim_radial_compliance_mm_per_N": mesh.c_r, "meshing_depth_mm": mesh.depth,
                    "safety_factors": ratings.SAFETY, "contact_limit_MPa": ratings.CONTACT_LIMIT,
                    "model": "ratcheting: the circular spline's rim (thin ring, Roark table 9.2 case 1) gives way "
@@ -498,6 +509,9 @@ def cmd_load(args):
               + ", ".join(f"{k} {v:.4g} N m" for k, v in nm.items() if v is not None)
               + (f"; ratcheting torque {rating['ratcheting_torque'] / 1e3:.4g} N m" if rating["ratcheting_torque"]
                  else ""))
+    if lost is not None:
+        print(f"lost motion at +-{load.LOST_MOTION_SHARE * 100:g} % of the rated torque "
+              f"(+-{load.LOST_MOTION_SHARE * rating['rated_torque'] / 1e3:.3g} N m): {lost * arcsec / 60:.3g} arcmin")
     print(f"outputs in {staging.out}: report.json, load.png")
     return 0
 

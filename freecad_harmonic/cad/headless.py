@@ -17,8 +17,7 @@ from . import freecad_path
 
 #: CAD-only keys of the design file: the circular spline's outer diameter and the
 #: cup and hat dimensions (flexbody.PROPORTIONS), mm (bolts: a count); 0 = automatic
-CAD_KEYS = ("outer_diameter", "diaphragm_thickness", "hub_diameter", "hub_length",
-            "bore_diameter", "flange_diameter", "bolt_diameter", "bolts")
+CAD_KEYS = ("outer_diameter",) + tuple(bodydims.PROPORTIONS)
 
 
 def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wave_generator_body=False,

@@ -298,6 +298,18 @@ def stiffness(torques, twists, t1, t2):
             "K2": (t2 - t1) / (w2 - w1) if w2 > w1 else None, "K3": k3}
 
 
+#: lost motion is read at +- this share of the rated torque (the catalogues' +-4 %)
+LOST_MOTION_SHARE = 0.04
+
+
+def lost_motion(design, outline, curves, torque, progress=0.0):
+    """The lost motion (rad) at +-``torque`` (N mm): twist(+T) - twist(-T), each flank
+    loaded from its own gaps (the mesh's clearance on both flanks plus the
+    deflections; no friction, so no hysteresis)."""
+    up, down = torque_curve(design, outline, curves, [abs(torque), -abs(torque)], progress)
+    return up.twist - down.twist
+
+
 def transmission_error(design, outline, curves, torque, count=61):
     """The flexspline's twist (rad) at constant torque while the wave generator turns
     one mesh period: progress s = 0 .. 2 pi / Z_F (rad), after which every tooth stands

@@ -178,3 +178,12 @@ def test_a_dense_outline_is_simplified_and_the_given_one_checked_exactly():
     brute = clearance.sweep(d, d.given_outline(), coning.working_curves(r)).min_clearance
     assert g["min_clearance"] == pytest.approx(brute, abs=1e-9)
     assert r.figures["min_clearance"] <= g["min_clearance"] + 1e-15
+
+
+def test_a_tooth_file_in_a_design_file_is_found_beside_it(tmp_path):
+    folder = tmp_path / "designs"
+    folder.mkdir()
+    (folder / "tooth.csv").write_text("x,y\n-0.3,-0.18\n-0.2,-0.18\n-0.09,0.16\n0.09,0.16\n0.2,-0.18\n0.3,-0.18\n")
+    (folder / "design.json").write_text(json.dumps({"tooth": {"form": "custom", "file": "tooth.csv"}}))
+    proc = cli("envelope", "--config", str(folder / "design.json"), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 0, proc.stderr  # run from the repository, not from the design's folder

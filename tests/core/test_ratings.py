@@ -140,3 +140,19 @@ def test_study_rows_and_the_optimisers_load_goal_and_constraint(mesh):
     for bad in (float("nan"), -1.0, 0.0):
         with pytest.raises(Exception, match="min_ratcheting"):
             optimize.Problem(Design(), [("omega_star", 0.9, 1.1)], min_ratcheting=bad)
+
+
+def test_lost_motion_at_no_torque_is_the_clearance_of_both_flanks(mesh):
+    """As the torque goes to 0 the twist on each flank goes to the smallest g_k / a_k of
+    its pairs (the first pair to close): the lost motion tends to their sum."""
+    r = run_design(mesh.design)
+    from freecad_harmonic.core import coning
+
+    curves = coning.working_curves(r)
+    closing = 0.0
+    for flank in ("right", "left"):
+        p = load.pairs_at(r.design, r.outline, curves, 0.0, flank)
+        live = p.arm > 0
+        closing += np.min(p.gap[live] / p.arm[live])
+    assert load.lost_motion(r.design, r.outline, curves, 1e-6) == pytest.approx(closing, rel=1e-6)
+    assert load.lost_motion(r.design, r.outline, curves, 5000.0) > closing
