@@ -156,3 +156,29 @@ def test_lost_motion_at_no_torque_is_the_clearance_of_both_flanks(mesh):
         closing += np.min(p.gap[live] / p.arm[live])
     assert load.lost_motion(r.design, r.outline, curves, 1e-6) == pytest.approx(closing, rel=1e-6)
     assert load.lost_motion(r.design, r.outline, curves, 5000.0) > closing
+
+
+@settings(max_examples=20, deadline=None, derandomize=True, database=None)
+@given(st.sampled_from([0.1, 0.2, 0.5, 1.0]), st.sampled_from([100, 160, 200]), st.floats(0.9, 1.1),
+       st.sampled_from(["ring", "cup"]), st.floats(1.0, 1e5))
+def test_over_the_design_ranges_the_loads_balance_and_the_rating_holds(module, z_flex, omega, body, torque):
+    from hypothesis import assume
+
+    from freecad_harmonic.core import DesignError, coning
+
+    try:
+        r = run_design(Design.from_dict({"module": module, "z_flex": z_flex, "z_circular": z_flex + 2,
+                                         "omega_star": omega, "body_type": body, "omega_band": 0.0}))
+    except DesignError:
+        assume(False)
+    d = r.design
+    torque *= module ** 2 * z_flex / 40  # the same load per tooth area at every size
+    (c,) = load.torque_curve(d, r.outline, coning.working_curves(r), [torque])
+    assert np.all(c.forces >= 0)
+    assert np.sum(c.forces * c.pairs.arm) == pytest.approx(torque, rel=1e-9)
+    m = ratings.mesh_of(r)
+    rating = m.rating()
+    found = [v for v in rating["limits"].values() if v is not None]
+    assert rating["rated_torque"] == (min(found) if found else None)
+    if rating["ratcheting_torque"]:
+        assert m.lift(rating["ratcheting_torque"]) == pytest.approx(m.depth, rel=1e-4)
