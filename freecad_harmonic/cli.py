@@ -492,6 +492,7 @@ def cmd_load(args):
         "buckling_formula": None if buckling is None else
         "T_cr = 2 pi r^2 t tau_cr, tau_cr = 0.747 gamma^0.75 E / (1 - nu^2)^0.625 (t/r)^1.25 (r/L)^0.5, gamma 0.67 "
         "(NASA SP-8007)"}
+    report["verdict"] = ratings.verdict(rating, args.required * 1e3 if args.required is not None else None)
     if args.fem_check:
         report["fem_checks"] = _fem_checks(result, mesh, outer, settings)
     with staging as tmp:
@@ -509,6 +510,7 @@ def cmd_load(args):
               + ", ".join(f"{k} {v:.4g} N m" for k, v in nm.items() if v is not None)
               + (f"; ratcheting torque {rating['ratcheting_torque'] / 1e3:.4g} N m" if rating["ratcheting_torque"]
                  else ""))
+    print("Load: " + report["verdict"]["summary"])
     if lost is not None:
         print(f"lost motion at +-{load.LOST_MOTION_SHARE * 100:g} % of the rated torque "
               f"(+-{load.LOST_MOTION_SHARE * rating['rated_torque'] / 1e3:.3g} N m): {lost * arcsec / 60:.3g} arcmin")
@@ -607,6 +609,8 @@ def parser():
     ld.add_argument("--t1", type=_finite, metavar="NM", help="T1 of K1 (default 15 %% of the largest torque)")
     ld.add_argument("--t2", type=_finite, metavar="NM", help="T2 of K2 (default 50 %% of the largest torque)")
     ld.add_argument("--te-torque", type=_finite, metavar="NM", help="torque of the transmission error (default T2)")
+    ld.add_argument("--required", type=_finite, metavar="NM",
+                    help="the torque the drive must carry: the Load verdict fails when the rated torque is below it")
     ld.add_argument("--fem-check", action="store_true",
                     help="check the rim's, the tooth's (at the most loaded pair's contact height) and a cup's or "
                          "hat's tube compliance against CalculiX models (Gmsh and CalculiX needed; 10-40 s)")

@@ -187,3 +187,29 @@ def mesh_of(result, progress=0.0, settings=None, outer_diameter=0.0):
         raise DesignError("omega_star", "the teeth do not mesh: no load can be carried")
     return Mesh(result.design, result.outline, working_curves(result), f["meshing_depth"],
                 f["circular_spline_root_radius"], progress, settings, outer_diameter)
+
+
+def verdict(rating, required=None):
+    """The Load section of the verdict: {"overall", "summary", "findings"}; with a
+    ``required`` torque (N mm), "fails" when the rated torque is below it (naming the
+    limit), else "good"; without one, "good" with the rated torque and its limit
+    stated (a finding of kind "info")."""
+    rated, limit = rating["rated_torque"], rating["limited_by"]
+    findings = []
+    if rated is None:
+        findings.append({"figure": "rated_torque", "kind": "info",
+                         "text": f"no limit is reached below {CEILING / 1e3:g} N m"})
+    else:
+        findings.append({"figure": "rated_torque", "kind": "info", "value_Nm": rated / 1e3, "limited_by": limit,
+                         "text": f"rated torque {rated / 1e3:.4g} N m, limited by {limit}"})
+    overall = "good"
+    if required is not None:
+        if required <= 0:
+            raise DesignError("required", f"{required / 1e3:g} N m: allowed a torque > 0")
+        if rated is not None and rated < required:
+            overall = "fails"
+            findings.append({"figure": "rated_torque", "kind": "fails", "required_Nm": required / 1e3,
+                             "text": f"rated torque {rated / 1e3:.4g} N m below the required {required / 1e3:g} N m "
+                                     f"({limit} limits it)"})
+    summary = f"{overall}: " + "; ".join(f["text"] for f in findings)
+    return {"overall": overall, "summary": summary, "findings": findings}

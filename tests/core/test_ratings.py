@@ -182,3 +182,12 @@ def test_over_the_design_ranges_the_loads_balance_and_the_rating_holds(module, z
     assert rating["rated_torque"] == (min(found) if found else None)
     if rating["ratcheting_torque"]:
         assert m.lift(rating["ratcheting_torque"]) == pytest.approx(m.depth, rel=1e-4)
+
+
+def test_the_load_verdict_fails_below_the_required_torque(mesh):
+    rating = mesh.rating()
+    rated = rating["rated_torque"]
+    assert ratings.verdict(rating, 0.5 * rated)["overall"] == "good"
+    low = ratings.verdict(rating, 2 * rated)
+    assert low["overall"] == "fails" and rating["limited_by"] in low["summary"]
+    assert ratings.verdict(rating)["overall"] == "good"
