@@ -58,6 +58,19 @@ def _no_main_file():
             main.__file__ = saved
 
 
+def die_with_parent():
+    """A pool worker's start (Linux): the kernel sends it SIGTERM when the process that
+    started it dies, even by SIGKILL, so that no worker outlives a killed study."""
+    try:
+        import ctypes
+        import signal as signals
+
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, int(signals.SIGTERM))  # PR_SET_PDEATHSIG
+        signals.signal(signals.SIGTERM, signals.SIG_DFL)
+    except (OSError, AttributeError):
+        pass
+
+
 #: the most processes a local pool may start, per core of the machine
 MAX_WORKERS_PER_CORE = 4
 
@@ -134,7 +147,8 @@ class Runner:
                         self.kind = "serial"
                         return self.map(fn, items, progress, cancel)
                     ctx.set_executable(python)
-                self._pool = cf.ProcessPoolExecutor(max_workers=min(self.workers, 61), mp_context=ctx)
+                self._pool = cf.ProcessPoolExecutor(max_workers=min(self.workers, 61), mp_context=ctx,
+                                                    initializer=die_with_parent)
             futures = {self._pool.submit(fn, item): i for i, item in enumerate(items)}
             return self._collect(futures, cf.FIRST_COMPLETED, cf.wait, len(items), progress, cancel,
                                  lambda fs: [f.cancel() for f in fs])

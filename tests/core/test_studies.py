@@ -303,3 +303,34 @@ def test_dask_workers_that_lack_the_package_get_it_shipped(tmp_path):
             if proc is not None:
                 proc.terminate()
                 proc.wait(timeout=30)
+
+
+def test_pool_workers_end_when_the_study_is_killed(tmp_path):
+    """SIGKILL of `sweep` (no handler can run): its pool workers get SIGTERM from the
+    kernel (PR_SET_PDEATHSIG) and end at once instead of finishing their designs."""
+    import signal
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "freecad_harmonic", "sweep", "--param", "omega_star", "--range",
+                             "0.8", "1.2", "60", "--workers", "2", "--out", str(tmp_path / "out")],
+                            cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    kids = []
+    deadline = time.monotonic() + 120
+    while len(kids) < 2 and time.monotonic() < deadline:
+        time.sleep(0.2)
+        kids = [int(p) for p in subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True,
+                                               text=True).stdout.split()]
+    assert kids, "no pool workers seen"
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    time.sleep(1.0)
+
+    def alive(pid):
+        try:
+            with open(f"/proc/{pid}/status") as fh:
+                return "zombie" not in fh.read()
+        except FileNotFoundError:
+            return False
+
+    assert not any(alive(k) for k in kids)
