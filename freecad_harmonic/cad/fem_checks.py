@@ -43,6 +43,11 @@ MESH_PER_MODULE = 10
 STEEL = load.STEEL
 
 
+def _num(value):
+    """A number as Gmsh and CalculiX read it (repr of a numpy 2 float is np.float64(...))."""
+    return f"{float(value):.17g}"
+
+
 def _which(name):
     path = shutil.which(name)
     if not path:
@@ -164,7 +169,7 @@ def rim_check(design, r_root, outer_diameter=0.0, workdir=None, material=STEEL):
     if ro <= ri:
         raise DesignError("outer_diameter", f"{2 * ro:g} mm: allowed above the tooth-space root 2 x {ri:.4g} mm")
     h = min((ro - ri) / 6, 2 * math.pi * ro / 720)
-    geo = (f"ri = {ri!r}; ro = {ro!r}; h = {h!r};\n"
+    geo = (f"ri = {_num(ri)}; ro = {_num(ro)}; h = {_num(h)};\n"
            "Point(1) = {0,0,0,h}; Point(2) = {ri,0,0,h}; Point(3) = {ro,0,0,h}; Point(4) = {0,ro,0,h};\n"
            "Point(5) = {0,ri,0,h};\n"
            "Line(1) = {2,3}; Circle(2) = {3,1,4}; Line(3) = {4,5}; Circle(4) = {5,1,2};\n"
@@ -180,9 +185,9 @@ def rim_check(design, r_root, outer_diameter=0.0, workdir=None, material=STEEL):
                    {"XSYM": nodes_on(elements, 1), "YSYM": nodes_on(elements, 2), "PROBE": [probe]})
         force = 1000.0  # N on the whole ring's load point: half of it on the quarter
         deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
-                + f"*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n{design.face_width!r}\n"
+                + f"*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n{_num(design.face_width)}\n"
                 "*BOUNDARY\nXSYM, 1\nYSYM, 2\n*STEP\n*STATIC\n*CLOAD\n"
-                f"{load_node}, 2, {force / 2!r}\n*NODE PRINT, NSET=PROBE\nU\n*END STEP\n")
+                f"{load_node}, 2, {_num(force / 2)}\n*NODE PRINT, NSET=PROBE\nU\n*END STEP\n")
         u = _solve(wd, deck)
     return {"fem": u[probe][1] / force, "formula": rims.radial_compliance(design, r_root, outer_diameter, e),
             "elements": len(elements)}
@@ -197,7 +202,7 @@ def tube_check(design, workdir=None, material=STEEL, length=None):
     ri, ro = r - t / 2, r + t / 2
     piece = length or min(design.length, 4 * t)
     h = t
-    geo = (f'SetFactory("OpenCASCADE");\nro = {ro!r}; ri = {ri!r}; L = {piece!r}; h = {h!r};\n'
+    geo = (f'SetFactory("OpenCASCADE");\nro = {_num(ro)}; ri = {_num(ri)}; L = {_num(piece)}; h = {_num(h)};\n'
            "Cylinder(1) = {0,0,0, 0,0,L, ro}; Cylinder(2) = {0,0,0, 0,0,L, ri};\n"
            "BooleanDifference(3) = {Volume{1}; Delete;}{Volume{2}; Delete;};\n"
            "Mesh.MeshSizeMin = h; Mesh.MeshSizeMax = h;\n"
@@ -216,7 +221,7 @@ def tube_check(design, workdir=None, material=STEEL, length=None):
         deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
                 + "*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n"
                 f"*RIGID BODY, NSET=TOP, REF NODE={ref}, ROT NODE={rot}\n"
-                f"*BOUNDARY\nBOTTOM, 1, 3\n{ref}, 1, 3\n{rot}, 1, 2\n*STEP\n*STATIC\n*CLOAD\n{rot}, 3, {torque!r}\n"
+                f"*BOUNDARY\nBOTTOM, 1, 3\n{ref}, 1, 3\n{rot}, 1, 2\n*STEP\n*STATIC\n*CLOAD\n{rot}, 3, {_num(torque)}\n"
                 "*NODE PRINT, NSET=ROT\nU\n*END STEP\n")
         u = _solve(wd, deck)
     per_length = u[rot][2] / torque / piece
@@ -243,7 +248,7 @@ def tooth_check(design, outline, height=None, workdir=None, material=STEEL):
     row = np.vstack([o[:-1] - [width, 0.0], o[:-1], o + [width, 0.0]])  # the tooth between its neighbours
     first = len(o) - 1  # the loaded tooth's first vertex in the row
     pts = [tuple(p) for p in row] + [(row[-1, 0], bottom), (row[0, 0], bottom)]
-    geo = [f"h = {h!r};"] + [f"Point({i + 1}) = {{{x!r}, {y!r}, 0, h}};" for i, (x, y) in enumerate(pts)]
+    geo = [f"h = {_num(h)};"] + [f"Point({i + 1}) = {{{_num(x)}, {_num(y)}, 0, h}};" for i, (x, y) in enumerate(pts)]
     n = len(pts)
     geo += [f"Line({i + 1}) = {{{i + 1}, {(i + 1) % n + 1}}};" for i in range(n)]
     geo += ["Curve Loop(1) = {" + ", ".join(str(i + 1) for i in range(n)) + "};", "Plane Surface(1) = {1};",
@@ -262,9 +267,9 @@ def tooth_check(design, outline, height=None, workdir=None, material=STEEL):
                    {"HELD": nodes_on(elements, 1), "PROBE": [probe]})
         force = 1.0
         share = -force * normal / len(near)  # pressed into the tooth
-        loads = "".join(f"{i}, 1, {share[0]!r}\n{i}, 2, {share[1]!r}\n" for i in near)
+        loads = "".join(f"{i}, 1, {_num(share[0])}\n{i}, 2, {_num(share[1])}\n" for i in near)
         deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
-                + f"*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n{design.face_width!r}\n"
+                + f"*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n{_num(design.face_width)}\n"
                 "*BOUNDARY\nHELD, 1, 2\n*STEP\n*STATIC\n*CLOAD\n" + loads
                 + "*NODE PRINT, NSET=PROBE\nU\n*END STEP\n")
         u = _solve(wd, deck)
