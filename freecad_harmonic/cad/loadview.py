@@ -26,7 +26,7 @@ def tooth_faces(design, outline, z=0.0):
     for xs, ys in zip(x, y):
         pts = [App.Vector(float(a), float(b), z) for a, b in zip(xs, ys)]
         faces.append(Part.Face(Part.makePolygon(pts + [pts[0]])))
-    return Part.makeCompound(faces)
+    return Part.Compound(faces)  # Part.makeCompound of these faces ends the process on FreeCAD 1.0
 
 
 def make(drive):

@@ -18,6 +18,21 @@ freecad()
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
+def child_pids(pid):
+    """The pids whose parent is ``pid`` (from /proc: no pgrep needed)."""
+    out = []
+    for name in os.listdir("/proc"):
+        if name.isdigit():
+            try:
+                with open(f"/proc/{name}/stat") as fh:
+                    fields = fh.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                out.append(int(name))
+    return out
+
+
 def digest(folder):
     out = {}
     for name in sorted(os.listdir(folder)):
@@ -57,8 +72,7 @@ def test_sigterm_during_stress_takes_its_children(tmp_path):
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and not children:  # wait for Gmsh or CalculiX to start
         time.sleep(0.2)
-        found = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
-        children = [int(p) for p in found]
+        children = child_pids(proc.pid)
         if proc.poll() is not None:
             pytest.fail("stress ended before its children started: " + proc.stderr.read())
     assert children, "no Gmsh or CalculiX child seen"

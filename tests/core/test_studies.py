@@ -318,8 +318,7 @@ def test_pool_workers_end_when_the_study_is_killed(tmp_path):
     deadline = time.monotonic() + 120
     while len(kids) < 2 and time.monotonic() < deadline:
         time.sleep(0.2)
-        kids = [int(p) for p in subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True,
-                                               text=True).stdout.split()]
+        kids = child_pids(proc.pid)
     assert kids, "no pool workers seen"
     time.sleep(1.0)
     proc.send_signal(signal.SIGKILL)
@@ -334,3 +333,18 @@ def test_pool_workers_end_when_the_study_is_killed(tmp_path):
             return False
 
     assert not any(alive(k) for k in kids)
+
+
+def child_pids(pid):
+    """The pids whose parent is ``pid`` (from /proc: no pgrep needed)."""
+    out = []
+    for name in os.listdir("/proc"):
+        if name.isdigit():
+            try:
+                with open(f"/proc/{name}/stat") as fh:
+                    fields = fh.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                out.append(int(name))
+    return out
