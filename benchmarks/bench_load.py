@@ -6,24 +6,19 @@ docs/BENCHMARKS.md.
     /usr/bin/python3 benchmarks/bench_load.py
 """
 import os
-import statistics
 import sys
-import time
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+from bench_engine import median_ms  # noqa: E402  (this folder is on the path of a script run here)
 from freecad_harmonic.core import Design, coning, load, ratings, run_design  # noqa: E402
 
 
 def median_time(fn, runs):
-    times = []
-    for _ in range(runs):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+    """Median wall time (s) of ``runs`` calls (bench_engine's timer)."""
+    return median_ms(fn, runs) / 1e3
 
 
 def main():

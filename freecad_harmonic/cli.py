@@ -12,6 +12,7 @@ import warnings
 from .core import interrupts
 from .core.design import PARAMS, Design, DesignWarning, read_config
 from .core.errors import DesignError
+from .core.optimize import GOALS
 from .core.study import DEFAULT_OMEGAS
 from .core.teeth import FORMS
 from .core.verdict import THRESHOLDS
@@ -347,15 +348,20 @@ def cmd_build(args):
     return 0
 
 
+def _stress_object(cad):
+    """The design file's "stress" object (taken out of the CAD keys), a dict."""
+    settings = cad.pop("stress", None)
+    if settings is not None and not isinstance(settings, dict):
+        raise DesignError("stress", "must be an object like {\"youngs_modulus\": 210000}")
+    return dict(settings or {})
+
+
 def cmd_stress(args):
     from .cad import headless
     from .core.stress import PARAM as STRESS
 
     data, cad = design_from_args(args, headless.CAD_KEYS + ("stress",))
-    settings = cad.pop("stress", None)
-    if settings is not None and not isinstance(settings, dict):
-        raise DesignError("stress", "must be an object like {\"youngs_modulus\": 210000}")
-    settings = dict(settings or {})
+    settings = _stress_object(cad)
     for key in STRESS:
         value = getattr(args, "stress_" + key)
         if value is not None:
@@ -370,8 +376,6 @@ def cmd_stress(args):
 
 def _torques(text):
     """``START:STOP:N`` (N m) as N torques in N mm; one line naming --torque otherwise."""
-    import math
-
     import numpy as np
 
     parts = str(text).split(":")
@@ -393,7 +397,7 @@ def _fem_checks(result, mesh, outer, settings):
 
     d = result.design
     material = (settings.youngs_modulus, settings.poisson_ratio)
-    loaded = int(np.argmax(mesh.solve(mesh.depth and 30000.0)[1]))
+    loaded = int(np.argmax(mesh.solve(ratings.STIFFNESS_TORQUES[1])[1]))  # the most loaded pair at 30 N m
     checks = {"rim": fem_checks.rim_check(d, result.figures["circular_spline_root_radius"], outer,
                                           material=material),
               "tooth": fem_checks.tooth_check(d, result.outline, float(mesh.pairs.height[loaded]),
@@ -408,29 +412,19 @@ def _fem_checks(result, mesh, outer, settings):
 
 
 def cmd_load(args):
-    import math
-
     import numpy as np
 
     from .cad.headless import CAD_KEYS
-    from .core import coning, load, ratings, run_design
+    from .core import bodydims, coning, load, ratings, run_design
     from .core.stress import StressSettings
     from .report import files, load_plots, outputs
 
     data, cad = design_from_args(args, CAD_KEYS + ("stress",))
-    settings = cad.get("stress")
-    if settings is not None and not isinstance(settings, dict):
-        raise DesignError("stress", "must be an object like {\"youngs_modulus\": 210000}")
-    settings = StressSettings.from_dict(settings)
+    settings = StressSettings.from_dict(_stress_object(cad))
     outer = cad.get("outer_diameter") or 0.0
-    if isinstance(outer, bool) or not isinstance(outer, (int, float)) or not 0 <= outer < float("inf"):
-        raise DesignError("outer_diameter", f"{outer!r}: allowed a length >= 0 mm")
+    bodydims.check_given({"outer_diameter": outer})
     design = Design.from_dict(data)
-    torques = _torques(args.torque)
-    for name in ("psi", "t1", "t2", "te_torque"):
-        value = getattr(args, name)
-        if value is not None and not math.isfinite(value):
-            raise DesignError(name, f"{value!r}: a finite number is needed")
+    torques = _torques(args.torque)  # --psi, --t1, --t2, --te-torque: finite by their option type
     top = torques.max()
     t1 = (args.t1 * 1e3) if args.t1 is not None else 0.15 * top
     t2 = (args.t2 * 1e3) if args.t2 is not None else 0.5 * top
@@ -450,6 +444,7 @@ def cmd_load(args):
     mesh = ratings.mesh_of(result, progress, settings, outer)
     rating = mesh.rating()
     pressure = [float(ratings.contact_pressure(d, c.pairs, c.forces).max()) for c in curve]
+    radial = [ratings.radial_load(c.pairs, c.forces) for c in curve]
     lost = None
     if rating["rated_torque"]:
         lost = load.lost_motion(d, result.outline, curves, load.LOST_MOTION_SHARE * rating["rated_torque"], progress)
@@ -458,16 +453,16 @@ def cmd_load(args):
     report = {
         "design": design.to_dict(), "derived": d.derived(),
         "model": "pairs around the whole circumference, gaps and normals from the exact geometry; compliance of "
-                 "both teeth (Timoshenko cantilevers) and of the line contact, the tube's torsion for a cup or hat; "
-                 "the wave generator, its bearing and the circular spline's rim rigid (not yet checked against "
-                 "the FEM): the stiffness is that of the mesh alone",
+                 "both teeth (Timoshenko cantilevers over the outline's widths on a half-plane foundation) and of "
+                 "the line contact, the tube's torsion for a cup or hat (checked against CalculiX with "
+                 "--fem-check); the wave generator, its bearing and the circular spline's rim rigid in torsion: "
+                 "the stiffness is that of the mesh alone",
         "psi_deg": args.psi or 0.0,
         "torques": [{"torque_Nm": c.torque / 1e3, "twist_arcsec": c.twist * arcsec, "loaded_pairs": c.loaded,
                      "max_force_N": c.max_force, "forces_N": c.forces, "max_contact_pressure_MPa": p,
-                     "radial_load_N": ratings.radial_load(c.pairs, c.forces),
-                     "rim_lift_mm": mesh.c_r * ratings.radial_load(c.pairs, c.forces),
+                     "radial_load_N": w, "rim_lift_mm": mesh.c_r * w,
                      "fatigue_safety": mesh.fatigue(c.torque) if c.torque >= 0 else None}
-                    for c, p in zip(curve, pressure)],
+                    for c, p, w in zip(curve, pressure, radial)],
         "pairs": {"phi_deg": [math.degrees(v) for v in curve[-1].pairs.phi], "gap_mm": curve[-1].pairs.gap,
                   "lever_arm_mm": curve[-1].pairs.arm, "compliance_mm_per_N": curve[-1].compliance,
                   "radial_share": curve[-1].pairs.radial, "relative_curvature_per_mm": curve[-1].pairs.kappa},
@@ -567,9 +562,8 @@ def parser():
     _add_design_options(opt)
     opt.add_argument("--var", action="append", metavar="KEY[=LOW:HIGH]",
                      help="a variable (repeatable; default: the tooth form's shape parameters)")
-    opt.add_argument("--goal", default="pairs", choices=["pairs", "range", "depth", "gap", "rated", "stiffness"],
-                     help="most tooth pairs in contact, widest contact range, deepest mesh, smallest meshing-out "
-                          "gap, largest rated torque, stiffest mesh (K2 between 9 and 30 N m)")
+    opt.add_argument("--goal", default="pairs", choices=list(GOALS),
+                     help=", ".join(f"{name}: {words}" for name, (*_, words) in GOALS.items()))
     opt.add_argument("--min-ratcheting", type=_finite, metavar="NM", help="ratcheting torque >= this (N m)")
     opt.add_argument("--min-rated", type=_finite, metavar="NM", help="rated torque >= this (N m)")
     opt.add_argument("--min-clearance", type=_finite, metavar="MM", help="true minimum clearance >= this (default: "

@@ -2,8 +2,32 @@
 import os
 import sys
 
+import pytest
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 for lib in ("/usr/lib/freecad-python3/lib", "/usr/lib/freecad/lib"):
     if os.path.isdir(lib) and lib not in sys.path:
         sys.path.append(lib)
+
+
+def _children_of(pid):
+    """The pids whose parent is ``pid``, read from /proc (the FreeCAD 1.0 chroot has no
+    pgrep)."""
+    out = []
+    for name in os.listdir("/proc"):
+        if name.isdigit():
+            try:
+                with open(f"/proc/{name}/stat") as fh:
+                    fields = fh.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                out.append(int(name))
+    return out
+
+
+@pytest.fixture
+def child_pids():
+    """The function :func:`_children_of`, for the tests of process trees."""
+    return _children_of

@@ -404,8 +404,9 @@ class HarmonicDrive:
         note = update_sketch(obj, result)
         adopt_all(obj)
         solid = shapes.circular_spline(result.pieces, d.z_circular, outer, value(obj, "FaceWidth"))
-        if not (solid.isValid() and len(solid.Solids) == 1 and solid.Volume > 0):
-            obj.Status = "error: the circular spline's solid is not valid (OCC); nothing was changed"
+        problem = shapes.solid_problem(solid)
+        if problem:
+            obj.Status = f"error: circular spline: {problem}; nothing was changed"
             raise RuntimeError(f"{obj.Label}: {obj.Status}")
         obj.CircularSplineVolume = shapes.prism_volume(solid, value(obj, "FaceWidth"))
         solid.Placement = obj.Placement
@@ -439,7 +440,7 @@ class HarmonicDrive:
                 setattr(obj, name, "" if ftype.endswith("String") else ([] if ftype.endswith("List") else 0))
             return f"load: {exc}"
         obj.RatedTorque = (rating["rated_torque"] or 0.0) / 1e3
-        obj.RatedTorqueLimit = rating["limited_by"] or "none below 1e7 N m"
+        obj.RatedTorqueLimit = rating["limited_by"] or f"none below {ratings.CEILING / 1e3:g} N m"
         obj.RatchetingTorque = (rating["ratcheting_torque"] or 0.0) / 1e3
         obj.TorsionalStiffness = (stiffness or 0.0) / 1e3
         obj.LoadedPairs = int((forces > 0).sum())

@@ -30,17 +30,15 @@ import io
 import math
 import os
 import shutil
-import signal
-import subprocess
 import time
 
 import numpy as np
 import FreeCAD as App
 import Part
 
-from ..core import interrupts, stress
+from ..core import stress
 from ..core.errors import DesignError
-from . import bodies, freecad_path, shapes
+from . import bodies, freecad_path, programs, shapes
 
 
 class Cancelled(Exception):
@@ -132,49 +130,15 @@ def model_solid(section, half_width):
     return Part.Compound([f.extrude(vec) for f in section.Faces])
 
 
-def _kill_group(proc):
-    """Kill a program started in its own session, with its children."""
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass
-    proc.wait()
-
-
 #: the time limit (s) of one Gmsh or CalculiX run: a base and a share per node of the mesh
 LIMIT_BASE = 600.0
 LIMIT_PER_NODE = 0.005
 
 
 def _run(command, cwd, what, poll=None, limit=LIMIT_BASE):
-    """Run an external program in its own process group, calling ``poll()`` every
-    0.1 s so that a GUI stays live; when poll raises (Cancelled), a signal arrives or
-    ``limit`` seconds pass, the program is killed with its children first. Returns
-    its output; raises DesignError (its last line) when it fails."""
-    env = dict(os.environ, OMP_NUM_THREADS=str(os.cpu_count() or 1))
-    with open(os.path.join(cwd, f"{what}.log"), "w") as log:
-        # its own process group, so that a kill takes its children (ccx's solver threads, gmsh's) too
-        proc = subprocess.Popen(command, cwd=cwd, stdout=log, stderr=subprocess.STDOUT, env=env,
-                                start_new_session=True)
-        start = time.monotonic()
-        try:
-            while proc.poll() is None:
-                if poll is not None:
-                    poll()
-                interrupts.check()  # a signal FreeCAD swallowed
-                if time.monotonic() - start > limit:
-                    raise DesignError("stress", f"{what} ran past its time limit of {limit:.0f} s and was stopped "
-                                      "(a coarser mesh: \"mesh\": \"coarse\")")
-                time.sleep(0.1)
-        except BaseException:
-            _kill_group(proc)
-            raise
-    with open(os.path.join(cwd, f"{what}.log")) as log:
-        text = log.read()
-    if proc.returncode:
-        last = [line for line in text.splitlines() if line.strip()][-1:] or ["(no output)"]
-        raise DesignError("stress", f"{what} failed (exit {proc.returncode}): {last[0].strip()}")
-    return text
+    """Run Gmsh or CalculiX under :func:`.programs.run` (killed with its children on
+    Cancel, a signal or past ``limit`` s); returns its output."""
+    return programs.run(command, cwd, what, "stress", limit, poll, hint='a coarser mesh: "mesh": "coarse"')
 
 
 def mesh(section, geometry, design, settings, workdir, gmsh, poll=None):

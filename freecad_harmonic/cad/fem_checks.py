@@ -20,20 +20,19 @@ core.rims): each model meshed by Gmsh and solved by CalculiX from decks written 
   :func:`..core.load.tooth_compliance` (a Timoshenko cantilever of thickness pi m / 2
   on a half-plane foundation).
 
-Gmsh and CalculiX each run under a time limit (TIMEOUT s) and are killed with their
-children on timeout.
+Gmsh and CalculiX each run under a time limit (TIMEOUT s) through
+:func:`.programs.run`, killed with their children on timeout or a signal.
 """
 import math
 import os
 import shutil
-import signal
-import subprocess
 import tempfile
 
 import numpy as np
 
 from ..core import load, rims
 from ..core.errors import DesignError
+from . import programs
 
 #: seconds each external program may run
 TIMEOUT = 300
@@ -53,21 +52,6 @@ def _which(name):
     if not path:
         raise DesignError("fem", f"the compliance check needs {name} (apt-get install gmsh calculix-ccx)")
     return path
-
-
-def _run(command, cwd, what):
-    """Run an external program under TIMEOUT in its own process group; one line on failure."""
-    with open(os.path.join(cwd, what + ".log"), "w") as log:
-        proc = subprocess.Popen(command, cwd=cwd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
-                                env=dict(os.environ, OMP_NUM_THREADS="1"))
-        try:
-            code = proc.wait(timeout=TIMEOUT)
-        except BaseException:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
-            raise
-    if code != 0:
-        raise DesignError("fem", f"{what} failed (exit {code}); its log is {os.path.join(cwd, what + '.log')}")
 
 
 def read_msh(path):
@@ -147,14 +131,15 @@ def read_displacements(path):
 def _solve(workdir, deck):
     with open(os.path.join(workdir, "model.inp"), "w") as f:
         f.write(deck)
-    _run([_which("ccx"), "-i", "model"], workdir, "ccx")
+    programs.run([_which("ccx"), "-i", "model"], workdir, "ccx", "fem", TIMEOUT, threads=1)
     return read_displacements(os.path.join(workdir, "model.dat"))
 
 
 def _mesh(workdir, geo):
     with open(os.path.join(workdir, "model.geo"), "w") as f:
         f.write(geo + "\nMesh.ElementOrder = 2;\nMesh.MshFileVersion = 2.2;\n")
-    _run([_which("gmsh"), "model.geo", "-3" if "Volume" in geo else "-2", "-o", "model.msh"], workdir, "gmsh")
+    programs.run([_which("gmsh"), "model.geo", "-3" if "Volume" in geo else "-2", "-o", "model.msh"], workdir,
+                 "gmsh", "fem", TIMEOUT, threads=1)
     return read_msh(os.path.join(workdir, "model.msh"))
 
 

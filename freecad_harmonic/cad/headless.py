@@ -117,16 +117,11 @@ def _status_error(status):
 def check_solid(name, body):
     """Refuse (one line, before anything is written) a body that is missing or whose
     shape is not one valid solid of positive volume."""
-    shape = body.Shape if body is not None else None
-    if shape is None or shape.isNull():
-        raise DesignError(name, "the body was not built; nothing was written")
-    if not shape.isValid():
-        raise DesignError(name, "its solid is not valid (OCC's check): the dimensions leave no proper body; "
-                          "nothing was written")
-    if len(shape.Solids) != 1:
-        raise DesignError(name, f"it is {len(shape.Solids)} solids, not one; nothing was written")
-    if not shape.Volume > 0:
-        raise DesignError(name, f"its volume is {shape.Volume:.4g} mm^3; nothing was written")
+    from .shapes import solid_problem
+
+    problem = solid_problem(body.Shape if body is not None else None)
+    if problem:
+        raise DesignError(name, f"{problem}; nothing was written")
 
 
 def export_stl(shape, path, module):

@@ -120,6 +120,20 @@ def sewn_solid(faces, what):
     return solid
 
 
+def solid_problem(shape):
+    """What keeps ``shape`` from being one valid solid of positive volume (one phrase),
+    or None when it is one."""
+    if shape is None or shape.isNull():
+        return "the body was not built"
+    if not shape.isValid():
+        return "its solid is not valid (OCC's check): the dimensions leave no proper body"
+    if len(shape.Solids) != 1:
+        return f"it is {len(shape.Solids)} solids, not one"
+    if not shape.Volume > 0:
+        return f"its volume is {shape.Volume:.4g} mm^3"
+    return None
+
+
 def sector_prism(sectors, width):
     """Solid prism of height ``width`` along +Z over a ring-like section given as
     sectors. Each sector is (outer, inner): two chains of Part curves running the same

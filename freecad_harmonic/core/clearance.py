@@ -158,11 +158,9 @@ def sweep(design, outline, curves, steps=None, refine=True, corners=None):
     step = phi[1] - phi[0]
     worst, at = float(both.min()), float(phi[int(np.argmin(both))])
     for k in np.argsort(both)[:REFINED if refine else 0]:
-        lo, hi = max(phi[k] - step, -np.pi / 2), min(phi[k] + step, np.pi / 2)
-        res = minimize_scalar(lambda f: smallest(full, outline, wg, f)[0], bounds=(lo, hi), method="bounded",
-                              options={"xatol": 1e-7})
-        if res.fun < worst:
-            worst, at = float(res.fun), float(res.x)
+        value, where = _refined(full, outline, wg, phi[k], step)
+        if value < worst:
+            worst, at = value, where
     theta = float(smallest(full, outline, wg, at, where=True)[1][0])
     found_pairs, ranges = {}, {}
     for name, c in (("left", left), ("right", right)):
@@ -187,10 +185,14 @@ def given_minimum(design, simple, given, curves, slack):
     near = phi[rough <= rough.min() + slack]
     exact = smallest(full, given, wg, near)
     k = int(np.argmin(exact))
-    worst, at = float(exact[k]), float(near[k])
-    step = phi[1] - phi[0]
-    res = minimize_scalar(lambda f: smallest(full, given, wg, f)[0], bounds=(max(at - step, -np.pi / 2),
-                          min(at + step, np.pi / 2)), method="bounded", options={"xatol": 1e-7})
-    if res.fun < worst:
-        worst, at = float(res.fun), float(res.x)
-    return worst, at
+    value, where = _refined(full, given, wg, near[k], phi[1] - phi[0])
+    return (value, where) if value < exact[k] else (float(exact[k]), float(near[k]))
+
+
+def _refined(curves, outline, wg, phi, step):
+    """(smallest clearance, at phi) of the outline over continuous phi within one
+    sampling step either side of ``phi`` (bounded scalar minimisation to 1e-7 rad)."""
+    res = minimize_scalar(lambda f: smallest(curves, outline, wg, f)[0],
+                          bounds=(max(phi - step, -np.pi / 2), min(phi + step, np.pi / 2)), method="bounded",
+                          options={"xatol": 1e-7})
+    return float(res.fun), float(res.x)

@@ -174,7 +174,8 @@ class Design(_Fields):
                               "only; with \"body\" e comes from the rim and wall: set neutral_layer to offset, or "
                               "neutral_offset to 0")
         # the tooth in the pitch frame, then the neutral layer of the body under it
-        pitch = self._build_outline()
+        pitch, dense = self._build_outline()
+        object.__setattr__(self, "_dense", dense)
         layer = neutral.resolve(self.module, self.z_flex, self.body_type, self.neutral_layer, self.neutral_offset,
                                 self.rim_thickness, self.wall_thickness,
                                 float(self.r_f - np.hypot(pitch[:, 0], pitch[:, 1] + self.r_f).min()))
@@ -219,7 +220,6 @@ class Design(_Fields):
                           "expect interference (below) or a risk of jumping (above)", DesignWarning, stacklevel=4)
         # the outline in the neutral-layer frame: the pitch-frame outline lifted by e
         object.__setattr__(self, "_outline", pitch + [0.0, layer.e])
-        object.__setattr__(self, "_given", None if self._dense is None else self._dense + [0.0, layer.e])
 
     # ---- derived values -----------------------------------------------------------
     @property
@@ -317,26 +317,24 @@ class Design(_Fields):
         return self._outline.copy()
 
     def _build_outline(self):
-        """The checked outline (pitch frame); a custom outline of more than
-        SIMPLIFY_ABOVE points is simplified within SIMPLIFY m (Douglas-Peucker, shapely),
-        the outline as given kept for the exact check (:meth:`given_outline`)."""
+        """(the checked outline, None) in the pitch frame; a custom outline of more than
+        SIMPLIFY_ABOVE points: (its simplification within SIMPLIFY m, Douglas-Peucker by
+        shapely, the outline as given, kept for the exact check of :meth:`given_outline`)."""
         form = self.tooth["form"]
         params = {k: v for k, v in self.tooth.items() if k != "form"}
         outline = build_outline(self.tooth_context(), form, params)
-        object.__setattr__(self, "_dense", None)
         if form == "custom" and len(outline) > SIMPLIFY_ABOVE:
             from shapely.geometry import LineString
 
             simple = np.asarray(LineString(outline).simplify(SIMPLIFY * self.module, preserve_topology=True).coords)
             if len(simple) < len(outline):
-                object.__setattr__(self, "_dense", outline)
-                outline = simple
-        return outline
+                return simple, outline
+        return outline, None
 
     def given_outline(self):
         """The custom outline as given (neutral frame, mm) when the engine runs a
         simplified one (:meth:`_build_outline`), else None."""
-        return None if self._given is None else self._given.copy()
+        return None if self._dense is None else self._dense + [0.0, self.e]
 
     def derived(self):
         n = self.neutral

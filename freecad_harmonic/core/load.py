@@ -92,7 +92,8 @@ def pairs_at(design, outline, curves, progress=0.0, flank="right"):
     original = np.asarray(outline, dtype=float)
     outline = densified(original, DENSE * design.module)
     left, right = flanks(outline, design.r_m)
-    pts = outline[right if flank == "right" else left]
+    side = right if flank == "right" else left
+    pts = outline[side]
     pose = wg.pose(phi)
     q, shape = placed(pts, wg, phi)
     dist, near = curves.nearest(q)
@@ -112,8 +113,7 @@ def pairs_at(design, outline, curves, progress=0.0, flank="right"):
     height = np.hypot(pts[j, 0], pts[j, 1] + design.r_m) - r_root
     radial = np.einsum("ij,ij->i", n, qk) / np.hypot(*qk.T)
     # the flank's curvature on the outline as given (a split segment would put its turn into one vertex)
-    contact = outline[(right if flank == "right" else left)[j]]
-    vertex = cKDTree(original).query(contact)[1]
+    vertex = cKDTree(original).query(outline[side[j]])[1]
     kappa = _convex_curvature(original, vertex) + _curve_curvature(getattr(curves, "full", curves), pk)
     return Pairs(phi, np.maximum(dist[rows, j], 0.0), arm, alpha, np.maximum(height, 0.0), radial, kappa)
 
@@ -126,21 +126,19 @@ def _menger(a, b, c):
     return 2 * cross / np.maximum(np.hypot(*ab.T) * np.hypot(*bc.T) * np.hypot(*ac.T), 1e-300)
 
 
-def _convex_curvature(outline, vertex):
-    """Curvature (1/mm) of the tooth outline at its vertices, convex positive: the
-    outline runs left root, tip, right root with the tooth below it, so a convex flank
-    turns right."""
-    i = np.clip(vertex, 1, len(outline) - 2)
-    return -_menger(outline[i - 1], outline[i], outline[i + 1])
+def _convex_curvature(points, vertex):
+    """Curvature (1/mm) of a polyline at its vertices ``vertex``, positive where it
+    turns right: convex for the tooth outline (it runs left root, tip, right root with
+    the tooth below it) and for the circular spline's curves (they run with rising
+    polar angle, clockwise, the circular spline's material on their left)."""
+    i = np.clip(vertex, 1, len(points) - 2)
+    return -_menger(points[i - 1], points[i], points[i + 1])
 
 
 def _curve_curvature(curves, points):
     """Curvature (1/mm) of the circular spline's curves at their vertices nearest
-    ``points``, the circular spline's tooth convex positive: the polyline runs with
-    rising polar angle (clockwise), the circular spline's material on its left."""
-    _, i = curves.tree.query(points)
-    i = np.clip(i, 1, len(curves.p) - 2)
-    return -_menger(curves.p[i - 1], curves.p[i], curves.p[i + 1])
+    ``points``, the circular spline's tooth convex positive."""
+    return _convex_curvature(curves.p, curves.tree.query(points)[1])
 
 
 #: the height above the root circle, as a share of the tooth height, where the root
@@ -155,11 +153,8 @@ def widths(outline, heights):
     low = o[:, 1].min()
     left, right = o[: tip + 1], o[tip:][::-1]  # both rising towards the tip
     level = low + np.asarray(heights, dtype=float)
-    left_y, left_i = np.maximum.accumulate(left[:, 1]), np.arange(len(left))
-    right_y = np.maximum.accumulate(right[:, 1])
-    x_left = np.interp(level, left_y, left[:, 0])
-    x_right = np.interp(level, right_y, right[:, 0])
-    del left_i
+    x_left = np.interp(level, np.maximum.accumulate(left[:, 1]), left[:, 0])
+    x_right = np.interp(level, np.maximum.accumulate(right[:, 1]), right[:, 0])
     return x_right - x_left
 
 

@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import study
+from . import ratings, study
 from . import verdict as verdicts
 from .design import OMEGA_WINDOW
 from .errors import DesignError
@@ -172,8 +172,8 @@ class Problem:
             return None
         key, sign = GOALS[self.goal][:2]
         value = row["figures"][key]
-        if value is None:  # a load figure the mesh never reaches (no limit below ratings.CEILING)
-            return 0.0 if sign < 0 else (1e12 if self.goal == "rated" else 0.0)
+        if value is None:  # a rated torque no limit reaches below ratings.CEILING, or no stiffness
+            return ratings.CEILING / 1e3 if self.goal == "rated" else 0.0
         band = row["figures"].get(f"band_{key}")
         if band is not None:
             value = min(value, band) if sign > 0 else max(value, band)

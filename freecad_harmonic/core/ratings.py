@@ -23,8 +23,8 @@ Fatigue at torque (closed form; the FEM of :mod:`.stress` is at zero torque). At
 tooth root, y = e - h_r outside the neutral layer, the wave generator bends the rim
 by sigma_wg = E y d_kappa (:func:`.stress.curvature_change`) at the major and the minor
 axis; a loaded tooth adds its root bending stress sigma_t = 6 F cos(alpha) y_c / (b s^2)
-(the cantilever of :func:`.load.pair_compliance`, s = pi m / 2, y_c the contact
-height) once per pass through the mesh. With sigma_max = sigma_wg(major) + sigma_t,
+(a cantilever of thickness s = pi m / 2, the tooth thickness on the pitch line, y_c
+the contact height) once per pass through the mesh. With sigma_max = sigma_wg(major) + sigma_t,
 sigma_min = sigma_wg(minor): amplitude (sigma_max - sigma_min) / 2, mean (sigma_max +
 sigma_min) / 2 combined by von Mises with the tube's shear tau = T / (2 pi r_m^2 t) of
 a cup or hat (the rim's for a ring), and Goodman's factor n = 1 / (sigma_a / sigma_f +
@@ -136,8 +136,7 @@ class Mesh:
         """The secant torsional stiffness (N mm / rad) of the mesh between two torques
         (N mm; default STIFFNESS_TORQUES): (T2 - T1) / (twist(T2) - twist(T1))."""
         t1, t2 = torques or STIFFNESS_TORQUES
-        w1, w2 = self.solve(t1)[0], self.solve(t2)[0]
-        return (t2 - t1) / (w2 - w1) if w2 > w1 else None
+        return load.stiffness([t1, t2], [self.solve(t1)[0], self.solve(t2)[0]], t1, t2)["K2"]
 
     def ratcheting_torque(self):
         """T (N mm) where the rim's give reaches the meshing depth, or None."""

@@ -174,10 +174,8 @@ def load_row(result):
         stiffness = mesh.stiffness()
     except DesignError:
         return {**{k: None for k in LOAD_FIGURES}, "limited_by": None}
-    values = (rating["rated_torque"], rating["ratcheting_torque"], stiffness)
-    scales = (1e-3, 1e-3, 1e-3)
-    out = {k: (float(f"{v * c:.{DIGITS}g}") if v is not None else None)
-           for k, v, c in zip(LOAD_FIGURES, values, scales)}
+    values = (rating["rated_torque"], rating["ratcheting_torque"], stiffness)  # N mm, N mm / rad
+    out = {k: (float(f"{v / 1e3:.{DIGITS}g}") if v is not None else None) for k, v in zip(LOAD_FIGURES, values)}
     return {**out, "limited_by": rating["limited_by"]}
 
 

@@ -38,20 +38,31 @@ class _Command:
         return selected_drive() is not None
 
     @staticmethod
-    def run_dialog(statement):
-        """Macro lines: the selected drive, the dialogs module, then ``statement``."""
+    def run_on_drive(module, alias, statement):
+        """Macro lines: the selected drive, ``import freecad_harmonic.gui.<module> as
+        <alias>``, then ``statement``."""
         Gui.doCommand(_drive_line())
-        Gui.doCommand(f"import {GUI}.dialogs as hd_dialogs")
+        Gui.doCommand(f"import {GUI}.{module} as {alias}")
         Gui.doCommand(statement)
 
+    @classmethod
+    def run_dialog(cls, statement):
+        """:meth:`run_on_drive` with the dialogs module as hd_dialogs."""
+        cls.run_on_drive("dialogs", "hd_dialogs", statement)
 
-class _DialogCommand(_Command):
-    """A command that opens a window of :mod:`.dialogs` on the selected drive:
-    ``statement`` is the macro line that makes and shows it."""
-    statement = ""
+
+class _ModuleCommand(_Command):
+    """A command that runs ``statement`` on the selected drive after importing the GUI
+    module ``module`` as ``alias`` (every line recorded as a macro)."""
+    module, alias, statement = "dialogs", "hd_dialogs", ""
 
     def Activated(self):
-        self.run_dialog(self.statement)
+        self.run_on_drive(self.module, self.alias, self.statement)
+
+
+class _DialogCommand(_ModuleCommand):
+    """A command that opens a window of :mod:`.dialogs` on the selected drive:
+    ``statement`` is the macro line that makes and shows it."""
 
 
 class CreateHarmonicDrive(_Command):
@@ -121,28 +132,20 @@ class AnimateMeshing(_DialogCommand):
         return selected_drive() is not None and Gui.ActiveDocument is not None
 
 
-class FlexsplineStress(_Command):
+class FlexsplineStress(_ModuleCommand):
     icon = "HarmonicDriveStress.svg"
     menu = "Flexspline stress"
     tip = ("FEM stress of the flexspline ring under the wave generator (Gmsh, CalculiX): largest von Mises "
            "stress, where, the fatigue safety factor, and FreeCAD's result pipeline")
-
-    def Activated(self):
-        Gui.doCommand(_drive_line())
-        Gui.doCommand(f"import {GUI}.stress as hd_stress")
-        Gui.doCommand("hd_stress_figures = hd_stress.run(drive)")
+    module, alias, statement = "stress", "hd_stress", "hd_stress_figures = hd_stress.run(drive)"
 
 
-class ToothLoads(_Command):
+class ToothLoads(_ModuleCommand):
     icon = "HarmonicDriveStress.svg"
     menu = "Tooth loads"
     tip = ("Colour the flexspline's teeth by the force each pair carries at the drive's LoadTorque "
            "(Load group of its properties): grey idle, blue to red the largest")
-
-    def Activated(self):
-        Gui.doCommand(_drive_line())
-        Gui.doCommand(f"import {GUI}.loadcolours as hd_loads")
-        Gui.doCommand("hd_tooth_loads = hd_loads.show(drive)")
+    module, alias, statement = "loadcolours", "hd_loads", "hd_tooth_loads = hd_loads.show(drive)"
 
 
 class MakeAssembly(_Command):

@@ -18,20 +18,6 @@ freecad()
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
-def child_pids(pid):
-    """The pids whose parent is ``pid`` (from /proc: no pgrep needed)."""
-    out = []
-    for name in os.listdir("/proc"):
-        if name.isdigit():
-            try:
-                with open(f"/proc/{name}/stat") as fh:
-                    fields = fh.read().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid:
-                out.append(int(name))
-    return out
-
 
 def digest(folder):
     out = {}
@@ -66,7 +52,7 @@ def test_a_signal_during_build_ends_it_and_keeps_the_previous_results(tmp_path, 
     assert digest(out) == before
 
 
-def test_sigterm_during_stress_takes_its_children(tmp_path):
+def test_sigterm_during_stress_takes_its_children(tmp_path, child_pids):
     proc = start("stress", "--mesh", "coarse", "--out", str(tmp_path / "out"))
     children = []
     deadline = time.monotonic() + 120

@@ -305,7 +305,7 @@ def test_dask_workers_that_lack_the_package_get_it_shipped(tmp_path):
                 proc.wait(timeout=30)
 
 
-def test_pool_workers_end_when_the_study_is_killed(tmp_path):
+def test_pool_workers_end_when_the_study_is_killed(tmp_path, child_pids):
     """SIGKILL of `sweep` (no handler can run): its pool workers get SIGTERM from the
     kernel (PR_SET_PDEATHSIG) and end at once instead of finishing their designs."""
     import signal
@@ -334,17 +334,3 @@ def test_pool_workers_end_when_the_study_is_killed(tmp_path):
 
     assert not any(alive(k) for k in kids)
 
-
-def child_pids(pid):
-    """The pids whose parent is ``pid`` (from /proc: no pgrep needed)."""
-    out = []
-    for name in os.listdir("/proc"):
-        if name.isdigit():
-            try:
-                with open(f"/proc/{name}/stat") as fh:
-                    fields = fh.read().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid:
-                out.append(int(name))
-    return out

@@ -163,8 +163,7 @@ def load_points(path, tol):
     """The points of an outline file (see the module docstring)."""
     if not isinstance(path, str) or not path:
         raise DesignError(KEY, "must be the path of a .csv, .json or .dxf file")
-    inputs.check_file(path, KEY, "dxf" if path.lower().endswith(".dxf") else "outline")
-    ext = os.path.splitext(path)[1].lower()
+    ext = os.path.splitext(path)[1].lower()  # each reader checks the file first (core.inputs)
     try:
         if ext == ".json":
             return read_json(path)
