@@ -54,7 +54,12 @@ def _add_design_options(parser):
 
 
 def _add_runner_options(parser):
+    from .core.study import BUDGET
+
     parser.add_argument("--workers", type=_whole, metavar="N", help="processes evaluating designs (default: all cores)")
+    parser.add_argument("--budget", type=_positive, default=BUDGET, metavar="S",
+                        help=f"refuse a run estimated (from one design timed first) to take longer than S seconds "
+                             f"(default {BUDGET:g})")
     parser.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask cluster instead "
                         "(e.g. tcp://host:8786); the package is sent to workers that lack it")
 
@@ -67,6 +72,14 @@ def _finite(text):
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r}: a finite number is needed")
+    return value
+
+
+def _positive(text):
+    """A finite number > 0 for an option (argparse type)."""
+    value = _finite(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: a number > 0 is needed")
     return value
 
 
@@ -258,7 +271,7 @@ def cmd_sweep(args):
     staging = outputs.Staging(args.out, _inputs(args, data))
     progress = _Progress()
     with _runner(args) as runner:
-        result = study.run(design, param, values, param2, values2, limits, runner, progress)
+        result = study.run(design, param, values, param2, values2, limits, runner, progress, budget=args.budget)
     progress.end()
     print(study.table(result))
     with staging as tmp:
@@ -307,7 +320,8 @@ def cmd_optimize(args):
     progress = _Progress()
     with _runner(args) as runner:
         best = optimize.optimize(problem, runner, progress.message, popsize=args.popsize,
-                                 maxiter=args.generations, seed=args.seed, polish=not args.no_polish)
+                                 maxiter=args.generations, seed=args.seed, polish=not args.no_polish,
+                                 budget=args.budget)
     progress.end()
     # the best design once more, in this process, through the whole engine and its check
     check = study.evaluate((best.best, limits, False))
@@ -394,6 +408,7 @@ def _fem_checks(result, mesh, outer, settings):
     import numpy as np
 
     from .cad import fem_checks
+    from .core import ratings
 
     d = result.design
     material = (settings.youngs_modulus, settings.poisson_ratio)

@@ -18,7 +18,7 @@ import FreeCAD as App
 import Part
 
 from ..core import Design, DesignError, bodydims, ratings, rims, run_design
-from ..core.design import PARAMS
+from ..core.design import PARAMS, face_width
 from ..core.kinematics import wave_generator
 from ..core.teeth import FORMS
 from .. import NEW_DRIVE_HOOKS
@@ -111,6 +111,13 @@ def value(obj, name):
     """A property's plain value (mm and deg for quantities)."""
     v = getattr(obj, name)
     return v.Value if hasattr(v, "Value") else v
+
+
+def built_width(obj, design):
+    """The face width the solids are built with (mm): FaceWidth, or for 0 the body
+    type's proportion (core.design.face_width; the engine result may be cached from
+    another face width, which does not change the mesh of a ring)."""
+    return face_width(design.body_type, design.module, design.z_flex, value(obj, "FaceWidth"))
 
 
 
@@ -289,7 +296,7 @@ class HarmonicDrive:
     def _bodies(self, obj, result):
         d = result.design
         wg = wave_generator(d)
-        width = value(obj, "FaceWidth")
+        width = built_width(obj, d)
         progress = self.progress(obj, d)
         own = getattr(obj, "BodyFrames", BODY_FRAMES[0]) == "own"
         if obj.ShowFlexspline:
@@ -403,12 +410,12 @@ class HarmonicDrive:
             raise RuntimeError(f"{obj.Label}: {exc}") from None
         note = update_sketch(obj, result)
         adopt_all(obj)
-        solid = shapes.circular_spline(result.pieces, d.z_circular, outer, value(obj, "FaceWidth"))
+        solid = shapes.circular_spline(result.pieces, d.z_circular, outer, built_width(obj, d))
         problem = shapes.solid_problem(solid)
         if problem:
             obj.Status = f"error: circular spline: {problem}; nothing was changed"
             raise RuntimeError(f"{obj.Label}: {obj.Status}")
-        obj.CircularSplineVolume = shapes.prism_volume(solid, value(obj, "FaceWidth"))
+        obj.CircularSplineVolume = shapes.prism_volume(solid, built_width(obj, d))
         solid.Placement = obj.Placement
         obj.Shape = solid
         self._bodies(obj, result)

@@ -43,7 +43,7 @@ def make(drive):
         obj.addProperty("App::PropertyFloatList", "ToothForces", "Load", "force of each tooth's pair (N)")
         obj.addProperty("App::PropertyFloat", "LoadTorque", "Load", "torque of the forces (N m)")
         feature.adopt(drive, obj)
-    obj.Shape = tooth_faces(result.design, result.outline, feature.value(drive, "FaceWidth") + LIFT)
+    obj.Shape = tooth_faces(result.design, result.outline, feature.built_width(drive, result.design) + LIFT)
     obj.Placement = drive.Placement
     obj.ToothForces = list(drive.ToothForces)
     obj.LoadTorque = drive.LoadTorque

@@ -32,9 +32,12 @@ section reports:
   :func:`.figures.contact_width`, contact_width_deg and
   teeth_in_contact = 2 Z_F contact_width / 360 (weaker flank).
 
-The generating section is the user's choice, or (generating_section = -1) the first
-of front, rear, then the others from the front, whose profile no other section
-penetrates by more than the engine's PENETRATION m.
+The generating section is the user's choice, or (generating_section = -1): with the
+profile law (the default: every section shifted and thickened to touch) the first from
+the front towards the middle whose shaped sections all keep EVEN_SHARE of the best
+one's tooth pairs (:func:`_profile_law`); with the thinning laws the first of front,
+rear, then the others from the front, whose profile no other section penetrates by
+more than the engine's PENETRATION m.
 
 When every choice leaves a section penetrating (coning does, on most cup designs),
 the flexspline tooth gets a longitudinal modification: at section z it is thinned
@@ -269,11 +272,12 @@ def _score(design, outline, shift, thickness, curves):
     return min(sw.pairs.values()), min(near)
 
 
-def _shape(result, designs, z, g, curves, limit):
+def _shape(result, designs, z, g, curves, limit, floor=None):
     """Rows of the profile law: each section other than the generating one gets the
     profile shift and thickness change (either sign) that give it the most tooth pairs
     in contact (weaker flank; then the most within two fit bands) while it touches the
-    curves without penetrating; ties go to the smallest shift."""
+    curves without penetrating and keeps its root above ``floor`` (:func:`_floor`);
+    ties go to the smallest shift."""
     rows = []
     target = TOUCH * limit
     for i, (zi, d) in enumerate(zip(z, designs)):
@@ -287,7 +291,8 @@ def _shape(result, designs, z, g, curves, limit):
         def attempt(f, start):
             shift = float(f * scale)
             thickness = _touching(d, outline, shift, curves, target, start)
-            if not _simple(outline, modified(outline, shift, thickness)):
+            new = modified(outline, shift, thickness)
+            if not _simple(outline, new) or (floor is not None and _root(new, d.r_m) < floor):
                 return None
             tried[f] = (_score(d, outline, shift, thickness, curves), shift, thickness)
             return thickness
@@ -297,7 +302,8 @@ def _shape(result, designs, z, g, curves, limit):
             start = attempt(f, start) or 0.0
         if not tried:
             raise Refusal("relief", f"section {i}: no profile shift and thickness change keep its tooth a simple "
-                          "curve with its fillets while it touches the circular spline", "interference")
+                          "curve with its fillets and its root above the tube while it touches the circular "
+                          "spline", "interference")
         best = max(tried, key=lambda f: (tried[f][0], -abs(f)))
         step = SHIFTS[1] - SHIFTS[0]
         for f in best + REFINE_SHIFTS * step / 0.2 * 0.5:
@@ -313,16 +319,78 @@ def _shape(result, designs, z, g, curves, limit):
     return rows
 
 
+#: the share of the step from the tooth roots down to a cup's or hat's tube that a
+#: section's profile shift and thickness change may take (the rest keeps the rim under
+#: the shifted roots thicker than the tube, so that the body's shoulder stays a face)
+ROOT_STEP = 0.9
+
+
+def _root(outline, r_m):
+    """The outline's root (mm from the neutral layer, outward +): its point nearest the
+    flexspline's centre."""
+    return float(np.hypot(outline[:, 0], outline[:, 1] + r_m).min() - r_m)
+
+
+def _floor(design):
+    """The lowest a section's tooth root may go (mm from the neutral layer): the tube's
+    outer surface (bore_offset + t) plus (1 - ROOT_STEP) of the step s - t to the roots;
+    None for a ring (no tube)."""
+    if design.body_type not in CONED:
+        return None
+    tube = design.bore_offset + design.wall
+    return tube + (1 - ROOT_STEP) * (_root(design.outline(), design.r_m) - tube)
+
+
 def _simple(outline, new):
     return not any(_folds(outline, new))
+
+
+#: even contact across the face width: no section below this share of the best
+#: section's tooth pairs in contact (the verdict's uneven_contact finding)
+EVEN_SHARE = 0.5
+
+
+def _evenness(rows):
+    """(smallest tooth pairs / largest, smallest) of the sections' rows."""
+    pairs = [r["teeth_in_contact"] for r in rows]
+    return (min(pairs) / max(pairs) if max(pairs) > 0 else 0.0), min(pairs)
+
+
+def _profile_law(designs, z, run, limit, floor=None):
+    """(g, result, rows) of the profile law with the generating section found by the
+    engine: tried from the front (the most deformed section) towards the middle, the
+    first whose shaped sections all keep EVEN_SHARE of the best one's tooth pairs,
+    else the most even of those tried.
+
+    Why from the front: a section deformed more than the one that cuts the circular
+    spline meets the circular spline's tip corner before its flank and keeps only a
+    few tooth pairs whatever its shift (on the default tooth 12 to 16 where the
+    generating section has 30 to 70), while a section deformed less is brought into
+    flank contact by shifting it inward and thickening it."""
+    n = len(designs)
+    tried, refused = [], None
+    for g in range(n - 1, n // 2 - 1, -1):
+        try:
+            result = run(designs[g])
+            rows = _shape(result, designs, z, g, working_curves(result), limit, floor)
+        except Refusal as exc:  # this section cannot cut a circular spline the others follow
+            refused = refused or exc
+            continue
+        tried.append((_evenness(rows), g, result, rows))
+        if tried[-1][0][0] >= EVEN_SHARE:
+            break
+    if not tried:
+        raise refused
+    _, g, result, rows = max(tried, key=lambda t: t[0])
+    return g, result, rows
 
 
 def analyse(design, run):
     """(generating index, result of the generating section, per-section rows).
 
     ``run(design)`` is the engine on one section (pipeline.run_design). The
-    generating section is the user's, or: with relief "profile" the middle section
-    (where omega* is the design's), every other one shaped to it; with the thinning
+    generating section is the user's, or: with relief "profile" the first from the front
+    whose shaped sections share the contact evenly (:func:`_profile_law`); with the thinning
     laws the first of :func:`candidates` that no other section penetrates, else the
     one needing the smallest largest relief. Raises Refusal("interference") when
     nothing clears."""
@@ -330,9 +398,11 @@ def analyse(design, run):
     designs = [section_design(design, w) for w in omega_at(design, z)]
     limit = verify.PENETRATION * design.module
     if design.relief == "profile":
-        g = design.generating_section if design.generating_section >= 0 else len(z) // 2
+        if design.generating_section < 0:
+            return _profile_law(designs, z, run, limit, _floor(design))
+        g = design.generating_section
         result = run(designs[g])
-        return g, result, _shape(result, designs, z, g, working_curves(result), limit)
+        return g, result, _shape(result, designs, z, g, working_curves(result), limit, _floor(design))
     order = [design.generating_section] if design.generating_section >= 0 else candidates(len(z))
     relieved, tried, folded = [], [], None
     for g in order:

@@ -38,6 +38,11 @@ MAX_STRAIN = 0.25
 #: the default length of a cup or hat body: L = BODY_LENGTH d (d = m Z_F; common cups and
 #: hats have L from 0.7 d to 1 d)
 BODY_LENGTH = 0.8
+#: the default face width b = FACE_WIDTH[body_type] d: a ring 0.25 d (10 mm at d = 40 mm); a
+#: cup or hat 0.1 d, which keeps its front section within about 7 % of the design's omega*
+#: at the default length (a section deformed more than that loses its flank contact,
+#: see :mod:`.coning`)
+FACE_WIDTH = {"ring": 0.25, "cup": 0.1, "hat": 0.1}
 #: memory budget of the sampled family: positions x rays, each about 40 bytes in the
 #: envelope's arrays (hits, forming segments and their temporaries): 1 GB
 BYTES_PER_CELL = 40
@@ -79,8 +84,8 @@ PARAMS = [
     Param("poly_degree", 7, "1", "degree of the polynomial fit", kind=int, low=1, high=20),
     Param("extraction", "polar", "", "envelope extraction (cartesian: the classic max-Y per X, for comparison)",
           kind=str, choices=("polar", "cartesian")),
-    Param("face_width", 10.0, "mm", "face width b of the teeth (axial length of the tooth ring)", low=0.0,
-          low_open=True, high=5000.0),
+    Param("face_width", 0.0, "mm", "face width b of the teeth (axial length of the tooth ring; 0: 0.25 d for a "
+          "ring, 0.1 d for a cup or hat, d = m Z_F)", low=0.0, high=5000.0),
     Param("body_type", "ring", "", "flexspline body type; ring: the tooth ring on its rim, deformed the same "
           "along the face width; cup or hat: a wall closed by a diaphragm, the deformation grows along the face "
           "width (coning)", kind=str, choices=("ring", "cup", "hat")),
@@ -100,10 +105,15 @@ PARAMS = [
     Param("omega_band", 0.02, "1", "wave generator tolerance: the ring is also computed at omega* (1 -+ band) "
           "and judged on the worst (0: off)", low=0.0, high=0.2),
     Param("generating_section", -1, "1", "the section whose envelope cuts the circular spline (0 = rear, "
-          "sections - 1 = front; -1: found by the engine: with relief profile the middle section, with the thinning "
-          "laws the first that no other section penetrates)",
+          "sections - 1 = front; -1: found by the engine: with relief profile the first from the front whose "
+          "shaped sections share the contact evenly, with the thinning laws the first that no other section penetrates)",
           kind=int, low=-1, high=40),
 ]
+
+
+def face_width(body_type, module, z_flex, given=0.0):
+    """The face width b (mm): ``given``, or for 0 the body type's FACE_WIDTH x d (d = m Z_F)."""
+    return given or round(FACE_WIDTH[body_type] * module * z_flex, 9)
 
 
 def _ellipse_b(a, r_m):
@@ -148,6 +158,7 @@ class Design(_Fields):
         values = check_all(PARAMS, {p.key: getattr(self, p.key) for p in PARAMS}, "")
         for key, value in values.items():
             object.__setattr__(self, key, value)
+        object.__setattr__(self, "face_width", face_width(self.body_type, self.module, self.z_flex, self.face_width))
         object.__setattr__(self, "tooth", _check_tooth(self.tooth, SAMPLING * self.module))
         self.validate()
 

@@ -41,7 +41,7 @@ from . import ratings, study
 from . import verdict as verdicts
 from .design import OMEGA_WINDOW
 from .errors import DesignError
-from .runner import Cancelled, Runner
+from .runner import Cancelled, Runner, cores
 
 GOALS = {
     # name: (figure, sign (+1 maximise), unit, words)
@@ -204,17 +204,29 @@ class Optimum:
         return self.problem.goal_value(row)
 
 
+def designs(problem, popsize=POPSIZE, maxiter=MAXITER, polish=True):
+    """The most designs an optimisation evaluates: popsize x n x (maxiter + 1) and the
+    polish's POLISH_PER_VARIABLE x n (n variables)."""
+    n = len(problem.variables)
+    return popsize * n * (maxiter + 1) + (POLISH_PER_VARIABLE * n if polish else 0)
+
+
 def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, maxiter=MAXITER, seed=SEED,
-             polish=True):
+             polish=True, budget=None):
     """Optimise ``problem`` (a :class:`Problem`); returns an :class:`Optimum`.
 
     progress(fraction, message) after every batch, the message with the time left;
-    cancel() returning True stops at the next batch and returns the best so far.
+    cancel() returning True stops at the next batch and returns the best so far; with
+    ``budget`` (s) the run is first estimated from its start design
+    (:func:`.study.check_budget`) and refused beyond it.
     """
     from scipy.optimize import differential_evolution, minimize
 
     n = len(problem.variables)
-    total = popsize * n * (maxiter + 1) + (POLISH_PER_VARIABLE * n if polish else 0)
+    total = designs(problem, popsize, maxiter, polish)
+    if budget is not None:
+        study.check_budget(problem.design_dict(problem.start()), problem.limits, total,
+                           runner.parallel if runner else cores(), budget)
     seen = {}  # x tuple -> (objective, row)
     history = []
     clock = time.perf_counter()

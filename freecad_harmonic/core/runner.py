@@ -94,6 +94,14 @@ class Runner:
         self._pool = self._client = None
         self.kind = "dask" if scheduler else ("serial" if self.workers == 1 else "pool")
 
+    @property
+    def parallel(self):
+        """Designs this runner evaluates at once: 1 serial, the workers up to the
+        cores in a pool, the workers asked for on a Dask cluster."""
+        if self.kind == "pool":
+            return min(self.workers, cores())
+        return 1 if self.kind == "serial" else self.workers
+
     def describe(self):
         if self.kind == "dask":
             return f"Dask cluster at {self.scheduler}"

@@ -13,6 +13,7 @@ its findings. The designs are evaluated by a :class:`~.runner.Runner` (all cores
 default, or a Dask cluster); the rows are identical whichever way they ran.
 """
 import math
+import time
 import warnings
 
 import numpy as np
@@ -22,10 +23,13 @@ from . import verdict as verdicts
 from .design import PARAMS, Design
 from .errors import DesignError, DesignWarning
 from .pipeline import run_design
-from .runner import Runner
+from .runner import Runner, cores
 from .teeth import FORMS
 
 DEFAULT_OMEGAS = (0.8, 1.0, 1.2)
+#: the wall-clock time (s) a study or an optimisation may be estimated to need before
+#: it is refused (the command line's --budget raises it)
+BUDGET = 3600.0
 #: the most designs one study runs, and the time one design takes on one core of the
 #: reference machine (docs/BENCHMARKS.md: about 0.5 s for the default ring)
 MAX_DESIGNS = 20000
@@ -255,11 +259,13 @@ class Study:
 
 
 def run(design, param, values, param2=None, values2=None, limits=None, runner=None, progress=None,
-        cancel=None, shapes=True):
+        cancel=None, shapes=True, budget=None):
     """Run a study of ``design`` (a :class:`Design`): returns a :class:`Study`.
 
     ``runner`` (a :class:`Runner`, default: a pool over all cores) evaluates the
-    designs; progress(done, total) and cancel() as for :meth:`Runner.map`.
+    designs; progress(done, total) and cancel() as for :meth:`Runner.map`; with
+    ``budget`` (s) the study is first estimated (:func:`check_budget`) and refused
+    beyond it.
     """
     limits = verdicts.thresholds(limits)
     values = check_values(design, param, values)
@@ -273,6 +279,11 @@ def run(design, param, values, param2=None, values2=None, limits=None, runner=No
                           f"{total * SECONDS_PER_DESIGN / 3600:.1f} core-hours asked at {SECONDS_PER_DESIGN} s a "
                           "design); split it")
     base = design.to_dict()
+    first = vary(base, param, values[0])
+    if param2 is not None:
+        first = vary(first, param2, values2[0])
+    if budget is not None:
+        check_budget(first, limits, total, runner.parallel if runner else cores(), budget)
     tasks = []
     for v2 in (values2 if param2 is not None else [None]):
         for v in values:
@@ -308,3 +319,27 @@ def table(study):
         lines.append("  ".join(cells) + "  " + (r["verdict"] if not r["findings"] else
                                                 f"{r['verdict']}: {r['findings']}"))
     return "\n".join(lines)
+
+
+def estimate(data, limits, total, parallel):
+    """(seconds, seconds per design): the wall-clock time of ``total`` designs like the
+    design dict ``data`` on ``parallel`` processes, total x t / parallel, t one
+    evaluation of ``data`` timed here (a refused design times its refusal)."""
+    start = time.perf_counter()
+    evaluate((data, limits, False))
+    per = time.perf_counter() - start
+    return total * per / max(1, parallel), per
+
+
+def check_budget(data, limits, total, parallel, budget):
+    """The estimate (seconds, per design) of :func:`estimate`, or DesignError("budget")
+    when it is over ``budget`` seconds; a study of one batch (total <= parallel) is
+    not timed (None)."""
+    if total <= parallel:
+        return None
+    seconds, per = estimate(data, limits, total, parallel)
+    if seconds > budget:
+        raise DesignError("budget", f"{total} designs at about {per:.2g} s each on {parallel} processes need "
+                          f"about {seconds / 60:.3g} min, over the budget of {budget:g} s: raise --budget, or "
+                          "run fewer designs")
+    return seconds, per

@@ -55,6 +55,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from .coning import EVEN_SHARE
 from .errors import DesignError, Refusal
 from .params import Param, check_all
 
@@ -174,8 +175,8 @@ def _sections(design, rows, out):
                            "(> 25 %)"))
     pairs = [r["teeth_in_contact"] for r in rows]
     weak = int(np.argmin(pairs))
-    if pairs[weak] < 0.5 * max(pairs):
-        out.append(Finding("uneven_contact", "warning", "teeth_in_contact", pairs[weak], 0.5 * max(pairs), "pairs",
+    if pairs[weak] < EVEN_SHARE * max(pairs):
+        out.append(Finding("uneven_contact", "warning", "teeth_in_contact", pairs[weak], EVEN_SHARE * max(pairs), "pairs",
                            "value < threshold", f"uneven contact across the face width: section {weak} has "
                            f"{pairs[weak]:.3g} tooth pairs in contact, less than half the best section's "
                            f"{max(pairs):.3g}"))

@@ -333,7 +333,7 @@ class MeshingAnimation(QtGui.QDialog):
         self.result = obj.Proxy.result(obj)
         d = self.result.design
         race = d.bore_offset
-        width = feature.value(obj, "FaceWidth")
+        width = feature.built_width(obj, d)
         wall = d.wall
         self.geometry = scene.Geometry(d, obj.Proxy.tooth_curve(self.result), race, width, wall)
         self.bore = bodies.CAM_BORE * d.r_m

@@ -17,6 +17,7 @@ from matplotlib import colormaps
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
+from ..core.coning import EVEN_SHARE
 from ..core.figures import working_rays
 from ..core.fitting import evaluate
 
@@ -108,7 +109,11 @@ def draw_sections(fig, result):
     ax0.legend(fontsize=7, loc="upper right")
     ax0.grid(alpha=0.3)
     z = [r["z"] for r in rows]
-    ax1.plot(z, [r["teeth_in_contact"] for r in rows], "o-", color="tab:blue", label="tooth pairs in contact")
+    pairs = [r["teeth_in_contact"] for r in rows]
+    ax1.plot(z, pairs, "o-", color="tab:blue", label="tooth pairs in contact")
+    ax1.axhline(EVEN_SHARE * max(pairs), color="tab:blue", lw=0.8, ls=":", label=f"{EVEN_SHARE:g} x the best section's")
+    ax1.set_ylim(0, 1.15 * max(max(pairs), 1e-9))
+    ax1.legend(fontsize=7, loc="lower left")
     ax1.set_xlabel("z from the diaphragm (mm)")
     ax1.set_ylabel("tooth pairs in contact", color="tab:blue")
     ax2 = ax1.twinx()

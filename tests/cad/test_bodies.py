@@ -65,5 +65,5 @@ def test_interference_check_sees_a_fat_tooth(full):
     ring = Polygon([(30 * np.sin(t), 30 * np.cos(t)) for t in np.linspace(0, 2 * np.pi, 2000)]).difference(bore)
     ox, oy = place_points(fat.outline, tooth_poses(d, wave_generator(d), 0.0, True))
     teeth = unary_union([Polygon(np.column_stack([x, y])) for x, y in zip(ox, oy)])
-    expected = ring.intersection(teeth).area * full.FaceWidth.Value
+    expected = ring.intersection(teeth).area * full.Shape.BoundBox.ZLength
     assert found.volume == pytest.approx(expected, rel=0.05)

@@ -40,7 +40,9 @@ def test_solid_is_valid_closed_and_has_the_right_volume(drive):
     assert len(shape.Faces) <= 4 * d.z_circular + 2
     area_bore = polygon_area(bore_polygon(result.profile, d.z_circular))
     outer = drive.Shape.BoundBox.XMax
-    expected = (math.pi * outer ** 2 - area_bore) * drive.FaceWidth.Value
+    expected = (math.pi * outer ** 2 - area_bore) * drive.Shape.BoundBox.ZLength
+    if not drive.FaceWidth.Value:  # 0: the README's 0.25 d for a ring, 0.1 d for a cup or hat
+        assert drive.Shape.BoundBox.ZLength == pytest.approx({"ring": 0.25}.get(d.body_type, 0.1) * d.module * d.z_flex)
     assert drive.CircularSplineVolume == pytest.approx(expected, rel=1e-5)
 
 

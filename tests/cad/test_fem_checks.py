@@ -39,3 +39,22 @@ def test_tooth_on_its_rim(default, share):
     c = fem_checks.tooth_check(default.design, o, share * (o[:, 1].max() - o[:, 1].min()))
     assert c["loaded_nodes"] >= 3
     assert c["formula"] / c["fem"] == pytest.approx(1.0, abs=0.30)
+
+
+def test_the_load_command_runs_the_checks(tmp_path):
+    """`load --fem-check` on the default cup: every check in report.json, each within the
+    bound the README states for it (rim and tube within 10 %, tooth within 30 %)."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    out = tmp_path / "load"
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "load", "--body-type", "cup", "--torque", "0:20:3", "--fem-check",
+                           "--out", str(out)], cwd=root, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    checks = json.loads((out / "report.json").read_text())["fem_checks"]
+    assert set(checks) == {"rim", "tube", "tooth"}
+    for name, bound in (("rim", 0.10), ("tube", 0.10), ("tooth", 0.30)):
+        assert checks[name]["formula"] / checks[name]["fem"] == pytest.approx(1.0, abs=bound), name

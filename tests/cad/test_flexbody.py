@@ -75,7 +75,7 @@ def test_circular_spline_step_round_trip(drive, tmp_path):
     back = Part.read(path)
     assert len(back.Solids) == 1 and back.isValid()
     assert len(back.Faces) == len(drive.Shape.Faces) <= 4 * drive.ZCircular + 2
-    assert shapes.prism_volume(back, drive.FaceWidth.Value) == pytest.approx(drive.CircularSplineVolume, rel=1e-9)
+    assert shapes.prism_volume(back, drive.Shape.BoundBox.ZLength) == pytest.approx(drive.CircularSplineVolume, rel=1e-9)
 
 
 SMALL = {"z_flex": 60, "z_circular": 62, "module": 0.3, "face_width": 3.0, "sections": 3}
@@ -139,7 +139,7 @@ def test_cup_drive_in_the_feature_and_its_interference(doc):
     found = interference.check(local, result.design, fat, result.figures["sections"],
                                lambda o: tooth(result.design, o), 0.0)
     assert found.volume > 10 * interference.tolerance(result.design)
-    assert 0 <= found.where[2] <= drive.FaceWidth.Value + 1e-9
+    assert 0 <= found.where[2] <= drive.Shape.BoundBox.ZLength + 1e-9
 
 
 def test_freecad_opens_bore_dxf_as_one_object_per_layer(tmp_path):

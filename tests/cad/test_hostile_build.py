@@ -89,3 +89,85 @@ def test_nonsense_properties_keep_the_last_good_shape(tmp_path, prop, bad):
     doc = App.openDocument(path)
     App.closeDocument(doc.Name)
     assert name
+
+
+def _edited(path, name, edit):
+    """The FCStd at ``path`` with the XML of property ``name`` in Document.xml replaced
+    by edit(xml): a file edited by hand or by another program."""
+    import re
+    import zipfile
+
+    with zipfile.ZipFile(path) as z:
+        items = {n: z.read(n) for n in z.namelist()}
+    xml = items["Document.xml"].decode("utf-8")
+    found = re.search(r'<Property name="%s" type="[^"]+"[^>]*>.*?</Property>' % name, xml, re.S)
+    assert found, name
+    xml = xml[:found.start()] + edit(found.group(0)) + xml[found.end():]
+    items["Document.xml"] = xml.encode("utf-8")
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        for n, data in items.items():
+            z.writestr(n, data)
+
+
+def _saved(tmp_path, **props):
+    doc = App.newDocument("edited")
+    try:
+        drive = feature.make_harmonic_drive(doc, ZFlex=60, ZCircular=62, Module=0.5, **props)
+        assert drive.Status.startswith("ok"), drive.Status
+        path = str(tmp_path / "drive.FCStd")
+        doc.saveAs(path)
+        return path, drive.Shape.Volume
+    finally:
+        App.closeDocument(doc.Name)
+
+
+@pytest.mark.parametrize("name, edit", [
+    ("ToothForm", lambda x: __import__("re").sub(r'<Integer value="\d+"', '<Integer value="99"', x)),
+    ("BodyType", lambda x: __import__("re").sub(r'<Integer value="\d+"', '<Integer value="-5"', x)),
+    ("ZFlex", lambda x: __import__("re").sub(r'value="[^"]*"', 'value="abc"', x, count=1)),
+    ("OmegaStar", lambda x: __import__("re").sub(r'value="[^"]*"', 'value="nan"', x, count=1)),
+])
+def test_a_file_edited_to_nonsense_opens_and_keeps_its_shape(tmp_path, name, edit):
+    """Enumerations out of range, text and NaN written into the file itself: the file
+    opens, the drive recomputes without a traceback and either takes a valid value or
+    says what is wrong in Status, keeping its saved shape."""
+    path, volume = _saved(tmp_path)
+    _edited(path, name, edit)
+    doc = App.openDocument(path)
+    try:
+        drive = doc.getObject("HarmonicDrive")
+        drive.touch()
+        doc.recompute()
+        assert "\n" not in drive.Status and "Traceback" not in drive.Status
+        if not drive.Status.startswith("ok"):
+            assert "error" in drive.Status, drive.Status
+            assert drive.Shape.Volume == pytest.approx(volume)
+        assert drive.Shape.isValid()
+        doc.save()
+    finally:
+        App.closeDocument(doc.Name)
+
+
+def test_a_missing_tooth_file_keeps_the_shape_and_names_the_file(tmp_path):
+    """A custom tooth whose points file is gone when the file is reopened elsewhere."""
+    points = tmp_path / "tooth.csv"
+    points.write_text("x,y\n-0.30,-0.18\n-0.20,-0.18\n-0.09,0.16\n0.09,0.16\n0.20,-0.18\n0.30,-0.18\n")
+    doc = App.newDocument("missing")
+    try:
+        drive = feature.make_harmonic_drive(doc, ToothForm="custom", CustomPoints=str(points))
+        assert drive.Status.startswith("ok"), drive.Status
+        path = str(tmp_path / "drive.FCStd")
+        doc.saveAs(path)
+        volume = drive.Shape.Volume
+    finally:
+        App.closeDocument(doc.Name)
+    points.unlink()
+    doc = App.openDocument(path)
+    try:
+        drive = doc.getObject("HarmonicDrive")
+        drive.touch()
+        doc.recompute()
+        assert "error" in drive.Status and "tooth.csv" in drive.Status and "\n" not in drive.Status, drive.Status
+        assert drive.Shape.Volume == pytest.approx(volume) and drive.Shape.isValid()
+    finally:
+        App.closeDocument(doc.Name)

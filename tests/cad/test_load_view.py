@@ -49,6 +49,6 @@ def test_tooth_load_view_has_a_face_per_tooth_where_the_teeth_are(drive, doc):
     centre = view.Shape.Faces[0].CenterOfMass
     assert abs(math.degrees(math.atan2(centre.x, centre.y))) < 360 / d.z_flex / 2
     assert d.r_m < math.hypot(centre.x, centre.y) < d.r_m + d.w0 + 2.5 * d.module
-    assert centre.z == pytest.approx(drive.FaceWidth.Value + loadview.LIFT)
+    assert centre.z == pytest.approx(drive.Shape.BoundBox.ZLength + loadview.LIFT)
     again = loadview.make(drive)
     assert again.Name == view.Name and len(doc.Objects) == len([o for o in doc.Objects])

@@ -102,7 +102,7 @@ def test_a_ring_has_no_coning():
 
 
 @pytest.mark.parametrize("data, key", [
-    ({"body_type": "cup", "body_length": 5.0}, "body_length"),
+    ({"body_type": "cup", "body_length": 3.0}, "body_length"),  # L below the face width 0.1 d = 4 mm
     ({"sections": 3, "generating_section": 3}, "generating_section"),
     ({"sections": 0}, "sections"),
     ({"body_type": "bowl"}, "body_type"),
@@ -113,11 +113,13 @@ def test_bad_body_input_is_one_line(data, key):
     assert str(err.value).startswith(key) and "\n" not in str(err.value)
 
 
-def test_flexspline_sections_csv_reproduces_every_section(tmp_path):
-    """flexspline_sections.csv holds each section's tooth as built: swept here with the
-    stated coning law and the cup's neutral layer (report.json), the smallest distance
-    of each working flank to profile.csv at each wave-generator angle (shapely, point
-    by point) gives the section's tooth pairs and no penetration, as the rows say."""
+def _recomputed(tmp_path, config):
+    """Run ``envelope`` on ``config`` and recompute every section from the files it
+    writes: flexspline_sections.csv holds each section's tooth as built, swept here
+    with the stated coning law and the cup's neutral layer (report.json); the smallest
+    distance of each working flank to profile.csv at each wave-generator angle (shapely,
+    point by point) gives the section's tooth pairs and whether it penetrates.
+    Returns (design, rows, [(pairs, deepest penetration mm) per row])."""
     import json
     import subprocess
     import sys
@@ -129,7 +131,7 @@ def test_flexspline_sections_csv_reproduces_every_section(tmp_path):
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     out = tmp_path / "cup"
     cfg = tmp_path / "cup.json"
-    cfg.write_text(json.dumps(dict(CUP, sections=3)))
+    cfg.write_text(json.dumps(config))
     proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "envelope", "--config", str(cfg), "--out",
                            str(out)], cwd=root, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
@@ -145,28 +147,52 @@ def test_flexspline_sections_csv_reproduces_every_section(tmp_path):
     order = np.argsort(np.arctan2(every[:, 0], every[:, 1]))
     graph_t, graph_r = np.arctan2(every[order, 0], every[order, 1]), np.hypot(*every[order].T)
     curve = LineString(every[order])
-    length = 0.8 * design.module * design.z_flex
+    length = 0.8 * design.module * design.z_flex  # the README's default body length
     phi = np.radians(np.linspace(-90, 90, 91))
-    m = design.module
+    found = []
     for row in rows:
         tooth = table[table[:, 0] == row["index"]][:, 2:]
         assert table[table[:, 0] == row["index"]][0, 1] == pytest.approx(row["z"])
         omega = design.omega_star * row["z"] / (length - design.face_width / 2)
-        section = Design.from_dict(dict(CUP, body_type="ring", sections=1, omega_star=omega,
+        section = Design.from_dict(dict(config, body_type="ring", sections=1, omega_star=omega,
                                         neutral_offset=report["derived"]["e"]))
         pose = wave_generator(section).pose(phi)
-        sides = flanks(tooth, section.r_m)
-        near = []
-        for side in sides:
+        # the shifted tooth's root stays above the tube's outer surface (the body's shoulder)
+        der = report["derived"]
+        tube = der["e"] - der["root_depth_h_r"] - der["rim_s"] + der["wall_t"]
+        assert np.hypot(tooth[:, 0], tooth[:, 1] + section.r_m).min() - section.r_m > tube, row["index"]
+        near, deepest = [], 0.0
+        for side in flanks(tooth, section.r_m):
             pts = tooth[side]
             c, s = np.cos(pose.psi)[:, None], np.sin(pose.psi)[:, None]
             x = pts[None, :, 0] * c + pts[None, :, 1] * s + (pose.rho * np.sin(pose.gamma))[:, None]
             y = -pts[None, :, 0] * s + pts[None, :, 1] * c + (pose.rho * np.cos(pose.gamma))[:, None]
             dist = np.array([[curve.distance(Point(a, b)) for a, b in zip(xr, yr)] for xr, yr in zip(x, y)])
             outside = np.hypot(x, y) > np.interp(np.arctan2(x, y), graph_t, graph_r)
-            assert not np.any(outside & (dist > PENETRATION * m)), row["index"]
+            deepest = max(deepest, float(np.max(np.where(outside, dist, 0.0))))
             near.append(dist.min(axis=1))
         pairs = min(2 * design.z_flex * np.count_nonzero(c <= design.fit_tol) * (phi[1] - phi[0]) / (2 * np.pi)
                     for c in near)
+        found.append((pairs, deepest))
+    return design, rows, found
+
+
+def test_flexspline_sections_csv_reproduces_every_section(tmp_path):
+    """The rows' tooth pairs and clearances, recomputed from the files (_recomputed)."""
+    design, rows, found = _recomputed(tmp_path, dict(CUP, sections=3))
+    for row, (pairs, deepest) in zip(rows, found):
+        assert deepest <= PENETRATION * design.module, row["index"]
         # the engine sampled phi twice as finely: the same count to within two of these steps
         assert pairs == pytest.approx(row["teeth_in_contact"], abs=2 * 2 * design.z_flex / 90 + 1e-9), row["index"]
+
+
+def test_the_default_cup_carries_load_along_its_whole_face_width(tmp_path):
+    """The default cup (envelope --body-type cup --sections 5), recomputed from its files:
+    no section penetrates, and every section has at least half the tooth pairs in
+    contact of the best one (the face width shares the load)."""
+    design, rows, found = _recomputed(tmp_path, {"body_type": "cup", "sections": 5})
+    assert design.face_width == pytest.approx(0.1 * design.module * design.z_flex)  # the README's 0.1 d
+    pairs = [p for p, _ in found]
+    assert max(deepest for _, deepest in found) <= PENETRATION * design.module
+    assert min(pairs) >= 0.5 * max(pairs), pairs
+    assert min(pairs) > 0.1 * design.z_flex, pairs  # and not by having little contact everywhere

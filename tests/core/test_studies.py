@@ -194,6 +194,34 @@ def test_sweep_cli_refuses_an_unknown_key_in_one_line(tmp_path):
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1 and "tooth.r1" in proc.stderr
 
 
+def test_a_study_over_its_budget_is_refused_before_it_starts(tmp_path):
+    """The estimate is designs x one design's time / processes: a study timed here
+    design by design for a few designs lands within a factor 3 of it, and a budget below
+    the estimate refuses in one line, exit 2, with nothing written."""
+    import time
+
+    data = Design().to_dict()
+    start = time.perf_counter()
+    for omega in (0.9, 1.0, 1.1):
+        study.evaluate((study.vary(data, "omega_star", omega), None, False))
+    measured = (time.perf_counter() - start) / 3
+    seconds, per = study.check_budget(data, None, 300, 2, 1e9)
+    assert seconds == pytest.approx(300 * per / 2)
+    assert measured / 3 < per < measured * 3
+    with pytest.raises(DesignError, match="budget"):
+        study.check_budget(data, None, 300, 2, seconds / 10)
+    assert study.check_budget(data, None, 2, 2, 1e-9) is None  # one batch: not timed
+    out = tmp_path / "sw"
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "sweep", "--range", "0.8", "1.2", "400",
+                           "--budget", "1", "--workers", "1", "--out", str(out)], cwd=ROOT, capture_output=True,
+                          text=True, timeout=300)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert proc.stderr.startswith("error: budget: 400 designs") and not out.exists()
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "optimize", "--budget", "1", "--out", str(out)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2 and "over the budget of 1 s" in proc.stderr and not out.exists()
+
+
 # ---- the optimiser ----------------------------------------------------------------
 def _small(design=None, **kw):
     design = design or Design(tooth={"form": "double_arc", **__import__(
