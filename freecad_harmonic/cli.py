@@ -216,6 +216,12 @@ def cmd_envelope(args):
     print(f"checked: min clearance {f['min_clearance'] * 1e3:.3f} um at any wave-generator angle "
           f"(phi = {f['min_clearance_phi_deg']:.2f} deg); flank within {f['fit_max_deviation'] * 1e3:.3f} um "
           f"of its target (band +-{design.fit_tol / 2 * 1e3:.3g} um)")
+    pin = f["workshop"].get("pins")
+    if pin:
+        cs, fs = pin["circular_spline"], pin["flexspline"]
+        print(f"pins: circular spline {cs['dimension']:.4f} mm between two pins of {cs['pin_diameter']:.4f} mm, "
+              f"flexspline {fs['dimension']:.4f} mm over two pins of {fs['pin_diameter']:.4f} mm (undeformed); "
+              f"{cs['sensitivity']:.3g} and {fs['sensitivity']:.3g} um per um of profile offset")
     for row in f.get("sections", []):
         print(f"  section {row['index']}: z = {row['z']:.3f} mm, omega* = {row['omega_star']:.4f}, "
               f"min clearance {row['min_clearance'] * 1e3:.3f} um, meshing depth {row['meshing_depth'] * 1e3:.1f} um, "
@@ -528,11 +534,17 @@ def cmd_load(args):
     return 0
 
 
+def _one_line(text):
+    """``text`` with every unprintable character (line and record separators, control
+    codes) written as its escape, so that an echoed input cannot break the line."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
+
+
 class _Parser(argparse.ArgumentParser):
     """Argument errors in one line with a hint, not the whole usage."""
 
     def error(self, message):
-        print(f"error: {message} (see {self.prog} --help)", file=sys.stderr)
+        print(_one_line(f"error: {message} (see {self.prog} --help)"), file=sys.stderr)
         raise SystemExit(2)
 
 
@@ -657,7 +669,7 @@ def main(argv=None):
             ok = True
             return code
         except DesignError as exc:
-            print(f"error: {exc}", file=sys.stderr)
+            print(_one_line(f"error: {exc}"), file=sys.stderr)
             return 2
         except KeyboardInterrupt:
             print("interrupted: nothing was written", file=sys.stderr)
@@ -670,7 +682,8 @@ def main(argv=None):
             print("error: out of memory: lower steps or rays", file=sys.stderr)
             return 2
         except OSError as exc:
-            print(f"error: {exc.filename or 'output'}: {exc.strerror or exc}; nothing was written", file=sys.stderr)
+            print(_one_line(f"error: {exc.filename or 'output'}: {exc.strerror or exc}; nothing was written"),
+                  file=sys.stderr)
             return 2
         except RecursionError:
             print("error: input: nested too deeply to read (a design is a few levels deep); nothing was written",
@@ -682,8 +695,8 @@ def main(argv=None):
             import traceback
 
             where = traceback.extract_tb(exc.__traceback__)[-1]
-            print(f"error: internal: {type(exc).__name__}: {exc} (at {os.path.basename(where.filename)}:"
-                  f"{where.lineno}; nothing was written; please report it)", file=sys.stderr)
+            print(_one_line(f"error: internal: {type(exc).__name__}: {exc} (at {os.path.basename(where.filename)}:"
+                            f"{where.lineno}; nothing was written; please report it)"), file=sys.stderr)
             return 2
         finally:
             if ok:  # a refused run says only why it was refused

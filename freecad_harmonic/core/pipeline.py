@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import clearance, coning, envelope, fitting, profile, verify, workshop
+from . import clearance, coning, envelope, fitting, pins, profile, verify, workshop
 from . import verdict as verdicts
 from .envelope import Boundary
 from .design import SIMPLIFY
@@ -223,8 +223,14 @@ def _check_given(result):
 
 
 def _workshop(result):
-    """The workshop figures (:mod:`.workshop`) of an engine result."""
-    return workshop.figures(result.design, result.outline, coning.working_curves(result))
+    """The workshop figures (:mod:`.workshop`) of an engine result, with the pins
+    dimensions (:mod:`.pins`; None where no pin touches both flanks of a space)."""
+    out = workshop.figures(result.design, result.outline, coning.working_curves(result))
+    try:
+        out["pins"] = pins.figures(result)
+    except (ValueError, IndexError):  # no sign change for brentq, or no flank across the contact radius
+        out["pins"] = None
+    return out
 
 
 #: the figures of the omega* band that the verdict and the optimiser take the worst of

@@ -187,3 +187,47 @@ def test_a_tooth_file_in_a_design_file_is_found_beside_it(tmp_path):
     (folder / "design.json").write_text(json.dumps({"tooth": {"form": "custom", "file": "tooth.csv"}}))
     proc = cli("envelope", "--config", str(folder / "design.json"), "--out", str(tmp_path / "out"))
     assert proc.returncode == 0, proc.stderr  # run from the repository, not from the design's folder
+
+
+# ---- the command line, fed garbage ------------------------------------------------
+_options = st.sampled_from(["--module", "--z-flex", "--z-circular", "--omega-star", "--steps", "--rays", "--backlash",
+                            "--fit-tolerance", "--sections", "--body-type", "--relief", "--tooth", "--tooth-form",
+                            "--tooth-points", "--threshold", "--config", "--values", "--range", "--param", "--workers",
+                            "--popsize", "--generations", "--seed", "--torque", "--required", "--min-clearance",
+                            "--budget", "--wave-generator", "--neutral-offset", "--face-width", "--omega"])
+_garbage = st.one_of(st.sampled_from(["nan", "inf", "-inf", "-1", "0", "1e400", "0.5", "2.7", "99999999999999999999",
+                                      "cup", "ring", "r1=x", "r1=nan", "=", "", "/dev/zero", "/", "tooth.r1", "0:60:13",
+                                      "1:0:2", "\u00e9\u00e8", "1,5"]),
+                     st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=6))
+
+
+@settings(max_examples=200, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(st.sampled_from(["envelope", "sweep", "optimize", "load"]),
+       st.lists(st.tuples(_options, _garbage), min_size=1, max_size=3))
+def test_the_command_line_takes_garbage_as_one_line(tmp_path, monkeypatch, capsys, command, pairs):
+    """Generated options and values on every engine command, run in this process with
+    FH_TRACEBACK set (a case no check foresaw raises here instead of becoming the
+    'internal' line): exit 0, or 2 with one line on stderr; never a traceback."""
+    import signal
+
+    from freecad_harmonic.cli import main
+
+    monkeypatch.setenv("FH_TRACEBACK", "1")
+    argv = [command] + [a for pair in pairs for a in pair] + ["--budget", "3", "--out", str(tmp_path / "out")] \
+        if command in ("sweep", "optimize") else [command] + [a for pair in pairs for a in pair] + \
+        ["--out", str(tmp_path / "out")]
+    try:
+        try:
+            code = main(argv)
+        except SystemExit as exc:
+            code = exc.code
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    err = capsys.readouterr().err
+    assert code in (0, 2), (argv, code, err)
+    assert "Traceback" not in err and "internal" not in err, (argv, err)
+    if code == 2:
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("error"), (argv, err)

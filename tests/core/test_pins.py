@@ -1,0 +1,64 @@
+"""Pins dimensions against independent computations: the classic over-pins formula of
+an involute gear (ISO 21771: inv alpha_M = inv alpha + d_p / d_b - pi / (2 Z) for a
+tooth of thickness pi m / 2) and its derivative for the sensitivity; on any tooth and
+on the circular spline, the pin circle checked with shapely to touch both flanks and
+cut neither."""
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+from shapely.geometry import LineString, Point
+
+from freecad_harmonic.core import Design, pins, run_design
+
+
+def _inv(x):
+    return np.tan(x) - x
+
+
+def _classic(m, z, alpha, d_pin, thickness):
+    """(M, centre radius) over two pins of an external involute gear."""
+    d_b = m * z * np.cos(alpha)
+    rhs = thickness / (m * z) + _inv(alpha) + d_pin / d_b - np.pi / z
+    alpha_m = brentq(lambda a: _inv(a) - rhs, 1e-9, 1.5)
+    radius = d_b / 2 / np.cos(alpha_m)
+    c = 1.0 if z % 2 == 0 else np.cos(np.pi / (2 * z))
+    return 2 * radius * c + d_pin, radius
+
+
+@pytest.mark.parametrize("z_flex", [200, 201, 61])
+def test_involute_flexspline_over_pins_is_the_classic_formula(z_flex):
+    d = Design.from_dict({"z_flex": z_flex, "z_circular": z_flex + 2, "tooth": {"form": "involute"}})
+    f = pins.flexspline(run_design(d))
+    alpha, m = np.radians(20.0), d.module
+    dimension, radius = _classic(m, z_flex, alpha, f["pin_diameter"], np.pi * m / 2)
+    assert f["centre_radius"] == pytest.approx(radius, abs=2e-4 * m)
+    assert f["dimension"] == pytest.approx(dimension, abs=4e-4 * m)
+    # a normal offset delta of both flanks thickens the tooth at the pitch circle by 2 delta / cos(alpha)
+    delta = 1e-4 * m
+    thicker, _ = _classic(m, z_flex, alpha, f["pin_diameter"], np.pi * m / 2 + 2 * delta / np.cos(alpha))
+    assert f["sensitivity"] == pytest.approx((thicker - dimension) / delta, rel=2e-3)
+
+
+@pytest.mark.parametrize("tooth", [{"form": "double_arc"}, {"form": "involute"}, {"form": "s_tooth"}])
+def test_the_pins_touch_both_flanks_and_cut_nothing(tooth):
+    r = run_design(Design(tooth=tooth))
+    d = r.design
+    cs = pins.circular_spline(r)
+    # the circular spline: the pin on the space's axis within a hair (symmetric teeth), touching the
+    # fitted profile (d_p / 2 from it) and inside the space
+    profile = LineString(r.profile)
+    centre = Point(0.0, cs["centre_radius"])  # on the space's axis (symmetric teeth)
+    assert profile.distance(centre) == pytest.approx(cs["pin_diameter"] / 2, abs=1e-4 * d.module)
+    assert np.hypot(*np.asarray(r.profile).T).min() < cs["centre_radius"]  # inside the space, above the tip circle
+    assert cs["dimension"] == pytest.approx(2 * cs["centre_radius"] - cs["pin_diameter"], abs=1e-12)
+    # the flexspline: the centre midway between tooth 0 and the next, d_p / 2 from both teeth's outlines
+    fs = pins.flexspline(r)
+    gear = r.outline + [0.0, d.r_m]
+    a = 2 * np.pi / d.z_flex
+    nxt = gear @ np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+    half = np.pi / d.z_flex
+    c = Point(fs["centre_radius"] * np.sin(half), fs["centre_radius"] * np.cos(half))
+    for teeth in (gear, nxt):
+        assert LineString(teeth).distance(c) == pytest.approx(fs["pin_diameter"] / 2, abs=1e-4 * d.module)
+    assert fs["dimension"] == pytest.approx(2 * fs["centre_radius"] + fs["pin_diameter"], abs=1e-12)
+    assert 1.0 < cs["sensitivity"] < 100 and 1.0 < fs["sensitivity"] < 100
