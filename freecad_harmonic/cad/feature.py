@@ -42,6 +42,17 @@ OUTPUTS = [
     ("MeshingOutGap", "App::PropertyLength", "max_meshing_out_gap", "largest gap during meshing-out"),
     ("FitDeviation", "App::PropertyLength", "fit_max_deviation", "largest deviation of the fitted flank"),
 ]
+#: the pins dimensions (core.pins): property, type, (part, key), doc; 0 where no pin fits
+PIN_OUTPUTS = [
+    ("PinsCircularSpline", "App::PropertyLength", ("circular_spline", "dimension"),
+     "dimension between two pins of the circular spline"),
+    ("PinDiameterCircularSpline", "App::PropertyLength", ("circular_spline", "pin_diameter"),
+     "pin diameter of PinsCircularSpline (touching the working flanks' middle)"),
+    ("PinsFlexspline", "App::PropertyLength", ("flexspline", "dimension"),
+     "dimension over two pins of the undeformed flexspline"),
+    ("PinDiameterFlexspline", "App::PropertyLength", ("flexspline", "pin_diameter"),
+     "pin diameter of PinsFlexspline (touching the working flanks' middle)"),
+]
 #: the load figures (core.ratings) at the feature's LoadTorque: property, type, doc
 LOAD_OUTPUTS = [
     ("RatedTorque", "App::PropertyFloat", "rated torque (N m): the largest torque that keeps every limit"),
@@ -217,7 +228,7 @@ class HarmonicDrive:
             obj.OuterDiameter = 0.0
         if "TipClearanceMajor" in have:  # files before 0.2 named the root clearance so
             obj.removeProperty("TipClearanceMajor")
-        for name, ftype, _, doc in OUTPUTS:
+        for name, ftype, _, doc in OUTPUTS + PIN_OUTPUTS:
             if name not in have:
                 obj.addProperty(ftype, name, "Results", doc)
         if "LoadTorque" not in have:
@@ -228,7 +239,7 @@ class HarmonicDrive:
             if name not in have:
                 obj.addProperty(ftype, name, "Load", doc)
         obj.setEditorMode("SketchSignature", 2)
-        for name in [o[0] for o in OUTPUTS] + ["Status", "Verdict", "Findings", "TeethInContact",
+        for name in [o[0] for o in OUTPUTS + PIN_OUTPUTS] + ["Status", "Verdict", "Findings", "TeethInContact",
                                                  "ToothSpaceSketch", "FlexsplineBody", "WaveGeneratorBody",
                                                  "InterferenceVolume", "InterferenceAt", "CircularSplineVolume",
                                                  "FlexsplineVolume"] + [o[0] for o in LOAD_OUTPUTS]:
@@ -424,6 +435,9 @@ class HarmonicDrive:
         f = result.figures
         for name, _, key, _ in OUTPUTS:
             setattr(obj, name, float(f[key]))
+        pin = f["workshop"].get("pins")
+        for name, _, (part, key), _ in PIN_OUTPUTS:
+            setattr(obj, name, float(pin[part][key]) if pin else 0.0)
         verdict = result.verdict()
         obj.Verdict = verdict.overall
         obj.Findings = [finding.text for finding in verdict.findings]

@@ -46,6 +46,17 @@ def test_solid_is_valid_closed_and_has_the_right_volume(drive):
     assert drive.CircularSplineVolume == pytest.approx(expected, rel=1e-5)
 
 
+def test_the_pins_dimensions_are_read_only_properties(drive):
+    """The drive's pins properties are the engine's figures (core.pins), in mm, read-only."""
+    pin = drive.Proxy.result(drive).figures["workshop"]["pins"]
+    assert drive.PinsCircularSpline.Value == pytest.approx(pin["circular_spline"]["dimension"], abs=1e-9)
+    assert drive.PinDiameterFlexspline.Value == pytest.approx(pin["flexspline"]["pin_diameter"], abs=1e-9)
+    d = drive.Proxy.result(drive).design
+    assert 2 * d.r_g - 2 * d.module < drive.PinsCircularSpline.Value < 2 * d.r_g + 2 * d.module
+    assert 2 * d.r_f < drive.PinsFlexspline.Value < 2 * d.r_f + 4 * d.module
+    assert drive.getEditorMode("PinsFlexspline") == ["ReadOnly"]
+
+
 def test_tooth_count_from_faces(drive):
     """Flank faces (neither planar nor cylindrical) fall into Z_R equal groups by angle."""
     z = drive.ZCircular
