@@ -66,6 +66,10 @@ compliance (mm/N, Z_F)."""
 DENSE = 0.02
 
 
+#: the trapezoid rule (numpy 2 names it trapezoid, numpy 1.24 trapz)
+_trapezoid = getattr(np, "trapezoid", None) or np.trapz
+
+
 def densified(outline, step):
     """The outline with every segment longer than ``step`` (mm) split evenly (a polyline
     tooth of a few corner points has no vertex on its flanks otherwise)."""
@@ -187,8 +191,8 @@ def tooth_compliance(design, height, alpha, outline, width=None, material=STEEL)
     eta = y[:, None] * u[None, :]
     s = np.minimum(widths(o, eta.ravel()).reshape(eta.shape), np.pi * design.module * 2)
     s = np.maximum(s, 1e-3 * design.module)
-    bend = np.trapz((y[:, None] - eta) ** 2 / (e * b * s ** 3 / 12), eta, axis=1)
-    shear = np.trapz(1.2 / (g * b * s), eta, axis=1)
+    bend = _trapezoid((y[:, None] - eta) ** 2 / (e * b * s ** 3 / 12), eta, axis=1)
+    shear = _trapezoid(1.2 / (g * b * s), eta, axis=1)
     s_f = root_thickness(o)
     foundation = 16 * y ** 2 / (np.pi * e * b * s_f ** 2)
     out = np.cos(alpha) ** 2 * (bend + shear + foundation)
