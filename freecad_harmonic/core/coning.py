@@ -364,7 +364,7 @@ def _profile_law(designs, z, run, limit, floor=None):
 
     Why from the front: a section deformed more than the one that cuts the circular
     spline meets the circular spline's tip corner before its flank and keeps only a
-    few tooth pairs whatever its shift (on the default tooth 12 to 16 where the
+    few tooth pairs whatever its shift (on the default tooth 11 to 17 where the
     generating section has 30 to 70), while a section deformed less is brought into
     flank contact by shifting it inward and thickening it."""
     n = len(designs)
