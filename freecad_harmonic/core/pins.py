@@ -28,15 +28,6 @@ from .clearance import WORKING
 CONTACT = 0.5
 
 
-def _segments_distance(c, poly):
-    """Distance (mm) of point c to the polyline poly (n, 2)."""
-    a, b = poly[:-1], poly[1:]
-    ab = b - a
-    u = np.clip(np.einsum("ij,ij->i", c - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300), 0.0, 1.0)
-    foot = a + u[:, None] * ab
-    return float(np.hypot(*(c - foot).T).min())
-
-
 def _at_radius(poly, radius):
     """(point, unit tangent) of the polyline where its distance from the origin first
     reaches ``radius`` (the polyline runs across that radius)."""
@@ -51,8 +42,12 @@ def _at_radius(poly, radius):
 def _pin(contact, normal, facing, low, high):
     """(d_p, centre): the pin through ``contact`` along ``normal`` that touches the
     polyline ``facing`` too, d_p searched in (low, high) mm."""
+    from shapely.geometry import LineString, Point
+
+    line = LineString(facing)
+
     def excess(d):
-        return _segments_distance(contact + d / 2 * normal, facing) - d / 2
+        return line.distance(Point(contact + d / 2 * normal)) - d / 2
 
     d = brentq(excess, low, high, xtol=1e-12)
     return d, contact + d / 2 * normal

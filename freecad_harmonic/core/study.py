@@ -279,11 +279,6 @@ def run(design, param, values, param2=None, values2=None, limits=None, runner=No
                           f"{total * SECONDS_PER_DESIGN / 3600:.1f} core-hours asked at {SECONDS_PER_DESIGN} s a "
                           "design); split it")
     base = design.to_dict()
-    first = vary(base, param, values[0])
-    if param2 is not None:
-        first = vary(first, param2, values2[0])
-    if budget is not None:
-        check_budget(first, limits, total, runner.parallel if runner else cores(), budget)
     tasks = []
     for v2 in (values2 if param2 is not None else [None]):
         for v in values:
@@ -291,6 +286,8 @@ def run(design, param, values, param2=None, values2=None, limits=None, runner=No
             if param2 is not None:
                 data = vary(data, param2, v2)
             tasks.append((data, limits, shapes and param2 is None))
+    if budget is not None:
+        check_budget(tasks[0][0], limits, total, runner.parallel if runner else cores(), budget)
     own = runner is None
     runner = runner or Runner()
     try:
