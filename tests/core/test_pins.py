@@ -62,3 +62,25 @@ def test_the_pins_touch_both_flanks_and_cut_nothing(tooth):
         assert LineString(teeth).distance(c) == pytest.approx(fs["pin_diameter"] / 2, abs=1e-4 * d.module)
     assert fs["dimension"] == pytest.approx(2 * fs["centre_radius"] + fs["pin_diameter"], abs=1e-12)
     assert 1.0 < cs["sensitivity"] < 100 and 1.0 < fs["sensitivity"] < 100
+
+
+def test_pins_of_a_sharp_asymmetric_tooth_scale_with_the_module():
+    """The asymmetric example at m = 0.05 and m = 50 (outline and rim scaled alike): the
+    pin diameters and dimensions scale by the module ratio, the sensitivities stay."""
+    import json
+    import os
+
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    with open(os.path.join(root, "docs", "examples", "asymmetric.json")) as f:
+        base = json.load(f)
+    found = []
+    for m in (0.05, 50.0):
+        k = m / base["module"]
+        tooth = dict(base["tooth"], points=[[x * k, y * k] for x, y in base["tooth"]["points"]])
+        found.append(pins.figures(run_design(Design.from_dict(dict(base, module=m, tooth=tooth,
+                                                                    rim_thickness=base["rim_thickness"] * k)))))
+    small, large = found
+    for part in ("circular_spline", "flexspline"):
+        for key in ("pin_diameter", "centre_radius", "dimension"):
+            assert large[part][key] == pytest.approx(1000 * small[part][key], rel=1e-6), (part, key)
+        assert large[part]["sensitivity"] == pytest.approx(small[part]["sensitivity"], rel=1e-6)
