@@ -21,6 +21,7 @@ from ..core import fitting
 from ..core.errors import DesignError
 from ..core.teeth.geometry import vertex_normals
 from ..core.flexspline import neutral_offset_curve, place_points, tooth_poses
+from ..core.kinematics import ROLLING, rolling_elements
 from . import shapes
 from .shapes import bspline
 
@@ -62,20 +63,15 @@ def _points_curve(points):
 CAM_BORE = 0.4
 
 
-def default_bearing(design):
-    """Radial thickness of the wave generator's bearing: 0.05 d_F, mm."""
-    return 0.05 * design.module * design.z_flex
-
-
-def bearing_thickness(design, given=0.0):
-    """The bearing's radial thickness t_b (mm): ``given``, or for 0 :func:`default_bearing`;
-    DesignError("BearingThickness") unless 0 < t_b <= half the radial room between the
-    cam's bore (CAM_BORE r_m) and the flexspline's bore at the minor axis, so that the
-    cam keeps at least as much as the bearing takes."""
+def bearing_thickness(design):
+    """The bearing's radial thickness t_b (mm, design.bearing); DesignError
+    ("bearing_thickness") unless t_b <= half the radial room between the cam's bore
+    (CAM_BORE r_m) and the flexspline's bore at the minor axis, so that the cam keeps
+    at least as much as the bearing takes."""
     room = design.b + design.bore_offset - CAM_BORE * design.r_m
-    t_b = given or default_bearing(design)
-    if not (math.isfinite(t_b) and 0 < t_b <= room / 2):
-        raise DesignError("BearingThickness", f"{t_b:g} mm: allowed above 0 up to {room / 2:.4g} mm (half the "
+    t_b = design.bearing
+    if not t_b <= room / 2:
+        raise DesignError("bearing_thickness", f"{t_b:g} mm: allowed above 0 up to {room / 2:.4g} mm (half the "
                           "room between the cam's bore and the flexspline's bore at the minor axis; 0: 0.05 d_F)")
     return t_b
 
@@ -144,13 +140,25 @@ def _ring_sectors(points, inner_radius, count=4):
     return out
 
 
-def wave_generator(design, wg, width, progress=0.0, bearing=0.0):
-    """The wave generator as two solids in a compound: the elliptical cam (bore
-    CAM_BORE r_m) out to the bearing's inner race, and the flexible bearing of radial
-    thickness ``bearing`` (:func:`bearing_thickness`; 0: the default) pressed on it, out
-    to the flexspline's bore (design.bore_offset); both follow the deformed bore's
-    normals, so the bearing is a band of even thickness."""
-    t_b = bearing_thickness(design, bearing)
+def wave_generator(design, wg, width, progress=0.0):
+    """The wave generator as solids in a compound. A cam (every wave generator but
+    rollers and discs): the cam (bore CAM_BORE r_m) out to the bearing's inner race,
+    and the flexible bearing of radial thickness design.bearing pressed on it, out to
+    the flexspline's bore (design.bore_offset); both follow the deformed bore's
+    normals, so the bearing is a band of even thickness. Rollers: cylinders over the
+    face width; discs: two, each over half of it (they sit on two eccentrics side by
+    side); both touch the bore (core.kinematics.rolling_elements)."""
+    if design.wave_generator in ROLLING:
+        turn = wg.z_ratio * progress
+        c, s = math.cos(turn), math.sin(turn)
+        parts = []
+        circles = rolling_elements(design, wg)
+        for k, (x, y, r) in enumerate(circles):
+            z, h = (0.0, width) if design.wave_generator != "disc" else (k * width / 2, width / 2)
+            centre = App.Vector(x * c + y * s, -x * s + y * c, z)
+            parts.append(Part.makeCylinder(r, h, centre, App.Vector(0, 0, 1)))
+        return Part.Compound(parts)
+    t_b = bearing_thickness(design)
     outer = neutral_offset_curve(wg, design.bore_offset, progress, samples=240)
     inner = neutral_offset_curve(wg, design.bore_offset - t_b, progress, samples=240)
     cam = shapes.sector_prism(_ring_sectors(inner, CAM_BORE * design.r_m), width)

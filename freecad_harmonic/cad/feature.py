@@ -20,7 +20,7 @@ import Part
 
 from ..core import Design, DesignError, bodydims, load, ratings, rims, run_design
 from ..core.design import PARAMS, face_width
-from ..core.kinematics import wave_generator
+from ..core.kinematics import ROLLING, wave_generator
 from ..core.teeth import FORMS
 from . import bodies, flexbody, hooks, interference, shapes
 
@@ -28,7 +28,8 @@ GROUP = {"module": "Gear", "z_flex": "Gear", "z_circular": "Gear", "omega_star":
          "wave_generator": "Gear", "neutral_offset": "Gear", "face_width": "Body",
          "body_type": "Flexspline body", "body_length": "Flexspline body", "sections": "Coning",
          "generating_section": "Coning", "relief": "Coning", "neutral_layer": "Gear",
-         "rim_thickness": "Flexspline body", "wall_thickness": "Flexspline body"}
+         "rim_thickness": "Flexspline body", "wall_thickness": "Flexspline body", "bearing_thickness": "Gear",
+         "contact_angle": "Gear"}
 FORM_NAMES = {"double_arc": "DoubleArc", "tri_arc": "TriArc", "involute": "Involute", "s_tooth": "STooth",
               "custom": "Custom"}
 OUTPUTS = [
@@ -170,6 +171,10 @@ class HarmonicDrive:
                 pass
         for name, p, group, _ in design_properties():
             if name in have:
+                if p.choices and list(obj.getEnumerationsOfProperty(name) or []) != list(p.choices):
+                    keep = getattr(obj, name)  # an older file's list of choices: the new ones, the value kept
+                    setattr(obj, name, list(p.choices))
+                    setattr(obj, name, keep)
                 continue
             obj.addProperty(_ftype(p), name, group, f"{p.doc} ({p.range_text()})")
             if p.choices:
@@ -210,8 +215,6 @@ class HarmonicDrive:
                  ("ShowWaveGenerator", "App::PropertyBool", "Bodies", "build the wave generator body"),
                  ("WaveGeneratorAngle", "App::PropertyAngle", "Bodies",
                   "angle of the wave generator's major axis, clockwise from +Y"),
-                 ("BearingThickness", "App::PropertyLength", "Bodies",
-                  "radial thickness of the wave generator bearing (0: 0.05 d_F)"),
                  ("FlexsplineBody", "App::PropertyString", "Bodies", "name of the flexspline body"),
                  ("CheckInterference", "App::PropertyBool", "Interference",
                   "on recompute, intersect the flexspline teeth with the circular-spline solid at three "
@@ -349,10 +352,9 @@ class HarmonicDrive:
                 set_body(obj, "FlexsplineBody", "Flexspline", shape)
                 self._fs_key = key
         if obj.ShowWaveGenerator:
-            bearing = value(obj, "BearingThickness")
-            key = (id(result), 0.0 if own else progress, width, bearing)
+            key = (id(result), 0.0 if own else progress, width, d.bearing)
             if getattr(self, "_wg_key", None) != key:
-                shape = bodies.wave_generator(d, wg, width, 0.0 if own else progress, bearing)
+                shape = bodies.wave_generator(d, wg, width, 0.0 if own else progress)
                 set_body(obj, "WaveGeneratorBody", "WaveGenerator", shape)
                 self._wg_key = key
         for child in (body(obj, "FlexsplineBody"), body(obj, "WaveGeneratorBody")):
@@ -415,6 +417,10 @@ class HarmonicDrive:
         if data.get("body_type", "ring") == "ring":  # the ring's mesh is the same along its width
             for name in RING_INDEPENDENT:
                 keyed.pop(name, None)
+        if not str(data.get("wave_generator")).startswith("cam"):  # the bearing moves the neutral curve of a cam only
+            keyed.pop("bearing_thickness", None)
+        if data.get("wave_generator") not in ("four_rollers", "disc"):
+            keyed.pop("contact_angle", None)
         key = json.dumps(keyed, sort_keys=True) + _file_stamp(data)
         cache = getattr(self, "_cache", None)
         if cache and cache[0] == key:
@@ -434,7 +440,8 @@ class HarmonicDrive:
         try:
             outer = rims.check_outer(d, result.figures["circular_spline_root_radius"], value(obj, "OuterDiameter"))
             bodydims.check(d, **body_dimensions(obj)._asdict())
-            bodies.bearing_thickness(d, value(obj, "BearingThickness"))
+            if d.wave_generator not in ROLLING:
+                bodies.bearing_thickness(d)
         except DesignError as exc:
             obj.Status = f"error: {exc}"
             raise RuntimeError(f"{obj.Label}: {exc}") from None

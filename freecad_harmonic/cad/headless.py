@@ -63,8 +63,8 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
                                  (wave_generator_body, "WaveGeneratorBody", "wave_generator")):
             if flag:
                 parts.append((name, doc.getObject(getattr(obj, prop)) if getattr(obj, prop) else None))
-        for name, body in parts:
-            check_solid(name, body)
+        for name, body in parts:  # the wave generator is a cam and its bearing, or rollers
+            check_solid(name, body, None if name == "wave_generator" else 1)
         interrupts.check()
         with staging as tmp:
             fcstd = os.path.join(tmp, "drive.FCStd")
@@ -114,12 +114,12 @@ def _status_error(status):
     return DesignError(parameter, message)
 
 
-def check_solid(name, body):
+def check_solid(name, body, count=1):
     """Refuse (one line, before anything is written) a body that is missing or whose
-    shape is not one valid solid of positive volume."""
+    shape is not ``count`` valid solids of positive volume (None: any number)."""
     from .shapes import solid_problem
 
-    problem = solid_problem(body.Shape if body is not None else None)
+    problem = solid_problem(body.Shape if body is not None else None, count)
     if problem:
         raise DesignError(name, f"{problem}; nothing was written")
 

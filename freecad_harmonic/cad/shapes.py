@@ -120,15 +120,17 @@ def sewn_solid(faces, what):
     return solid
 
 
-def solid_problem(shape):
-    """What keeps ``shape`` from being one valid solid of positive volume (one phrase),
-    or None when it is one."""
+def solid_problem(shape, count=1):
+    """What keeps ``shape`` from being ``count`` valid solids of positive volume (one
+    phrase; count None: any number, at least one), or None when it is that."""
     if shape is None or shape.isNull():
         return "the body was not built"
     if not shape.isValid():
         return "its solid is not valid (OCC's check): the dimensions leave no proper body"
-    if len(shape.Solids) != 1:
-        return f"it is {len(shape.Solids)} solids, not one"
+    if not shape.Solids or (count is not None and len(shape.Solids) != count):
+        return f"it is {len(shape.Solids)} solids, not {count or 'at least one'}"
+    if any(not s.Volume > 0 for s in shape.Solids):
+        return "one of its solids has no volume"
     if not shape.Volume > 0:
         return f"its volume is {shape.Volume:.4g} mm^3"
     return None

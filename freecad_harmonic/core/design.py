@@ -14,7 +14,7 @@ from dataclasses import field, make_dataclass
 
 import numpy as np
 
-from . import inputs, neutral
+from . import inputs, kinematics, neutral
 from .errors import DesignError, DesignWarning  # noqa: F401  (DesignWarning is part of this API)
 from .params import Param, check_all
 from .teeth import FORMS, SAMPLING, ToothContext, build_outline, custom
@@ -35,6 +35,8 @@ FIT_TOLERANCE = (1e-4, 0.05)
 WAVES = 2
 #: the largest w0 / r_m accepted (Z_F = 20 at omega* = 2 is 0.2)
 MAX_STRAIN = 0.25
+#: the default radial thickness of the wave generator's bearing, t_b = BEARING d (d = m Z_F)
+BEARING = 0.05
 #: the default length of a cup or hat body: L = BODY_LENGTH d (d = m Z_F; common cups and
 #: hats have L from 0.7 d to 1 d)
 BODY_LENGTH = 0.8
@@ -56,7 +58,17 @@ PARAMS = [
           kind=int, low=22, high=100002),
     Param("omega_star", 1.0, "1", "radial deformation coefficient omega* = w0 / m", low=0.0,
           low_open=True, high=3.0),
-    Param("wave_generator", "ellipse", "", "neutral-curve model", kind=str, choices=("ellipse", "cosine")),
+    Param("wave_generator", "ellipse", "", "what deforms the flexspline, as the neutral curve it gives; ellipse: "
+          "an ideal elliptical neutral layer; cosine: linear thin-ring theory, w0 cos 2 phi; cam: an elliptical cam "
+          "with a flexible bearing (the neutral layer is the cam offset by the bearing and half the wall); "
+          "cam_polynomial: the same on a 3-4-5 polynomial cam; two_rollers, four_rollers (at +-contact_angle), "
+          "disc (the ring on two discs over +-contact_angle): thin-ring theory", kind=str,
+          choices=("ellipse", "cosine", "cam", "cam_polynomial", "two_rollers", "four_rollers", "disc")),
+    Param("bearing_thickness", 0.0, "mm", "radial thickness t_b of the wave generator's flexible bearing (inner "
+          "ring, balls, outer ring; 0: 0.05 d, d = m Z_F): with a cam it sets the cam, and it is the bearing of "
+          "the wave-generator body", low=0.0, high=5000.0),
+    Param("contact_angle", 30.0, "deg", "four_rollers: the rollers at +-contact_angle from the major axis; disc: "
+          "half the arc over which the flexspline lies on each disc", low=5.0, high=40.0),
     Param("neutral_layer", "body", "", "where the flexspline bends; body: the middle of the wall that bends, "
           "from the body (ring: the rim under the tooth roots, e = h_r + s / 2; cup or hat: the tube wall, "
           "e = h_r + s - t / 2); offset: e = neutral_offset, the rim made to match", kind=str,
@@ -114,17 +126,6 @@ PARAMS = [
 def face_width(body_type, module, z_flex, given=0.0):
     """The face width b (mm): ``given``, or for 0 the body type's FACE_WIDTH x d (d = m Z_F)."""
     return given or round(FACE_WIDTH[body_type] * module * z_flex, 9)
-
-
-def _ellipse_b(a, r_m):
-    """Semi-minor axis b of the ellipse with semi-major a and perimeter 2 pi r_m."""
-    from scipy.optimize import brentq
-    from scipy.special import ellipe
-
-    def excess(b):
-        return 4 * a * ellipe(1 - (b / a) ** 2) - 2 * math.pi * r_m
-
-    return brentq(excess, 1e-9 * a, a, xtol=1e-15, rtol=4 * np.finfo(float).eps)
 
 
 #: the dataclass fields come from PARAMS: one table holds every default
@@ -231,6 +232,8 @@ class Design(_Fields):
                           "expect interference (below) or a risk of jumping (above)", DesignWarning, stacklevel=4)
         # the outline in the neutral-layer frame: the pitch-frame outline lifted by e
         object.__setattr__(self, "_outline", pitch + [0.0, layer.e])
+        if self.wave_generator not in ("ellipse", "cosine"):
+            kinematics.wave_generator(self)  # refuses a cam that does not fit or a curve that is not convex
 
     # ---- derived values -----------------------------------------------------------
     @property
@@ -292,10 +295,19 @@ class Design(_Fields):
 
     @property
     def b(self):
-        """Semi-minor axis: perimeter-preserving for the ellipse, r_m - w0 for the cosine model (mm)."""
+        """Smallest radius of the neutral curve, on the minor axis (mm): for the ellipse
+        the perimeter-preserving semi-minor axis, r_m - w0 for the cosine model, the
+        curve's own for the other wave generators (:mod:`.kinematics`)."""
         if self.wave_generator == "ellipse":
-            return _ellipse_b(self.a, self.r_m)
-        return self.r_m - self.w0
+            return kinematics.ellipse_b(self.a, 2 * math.pi * self.r_m)
+        if self.wave_generator == "cosine":
+            return self.r_m - self.w0
+        return kinematics.wave_generator(self).minor
+
+    @property
+    def bearing(self):
+        """The wave generator's bearing thickness t_b (mm): bearing_thickness, or BEARING d for 0."""
+        return self.bearing_thickness or BEARING * self.module * self.z_flex
 
     @property
     def fit_tol(self):

@@ -108,6 +108,9 @@ class Problem:
                 raise DesignError("variables", f"{key} is given twice")
             if spec.kind is int:
                 raise DesignError(key, "integer parameters cannot be optimised (study them with sweep)")
+            if spec.choices:
+                raise DesignError(key, "a choice cannot be optimised: give it in the design and optimise each one "
+                                  "(or compare them with sweep)")
             seen.add(key)
             if lo is None or hi is None:
                 dlo, dhi = default_bounds(self.design, key)

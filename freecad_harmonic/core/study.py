@@ -61,9 +61,13 @@ COLUMNS = [
 MAP_FIGURES = ("teeth_in_contact", "meshing_depth", "min_clearance", "max_meshing_out_gap")
 
 
+#: the choice keys a study can vary (their values are names, shown in their order)
+CHOICE_KEYS = ("wave_generator",)
+
+
 def keys(design):
     """Every key a study can vary for this design (its tooth form's keys included)."""
-    out = [p.key for p in PARAMS if p.choices is None]
+    out = [p.key for p in PARAMS if p.choices is None or p.key in CHOICE_KEYS]
     return out + ["tooth." + p.key for p in FORMS[design.tooth["form"]].PARAMS]
 
 
@@ -73,7 +77,7 @@ def _spec(design, key):
         spec = specs.get(key[6:])
     else:
         spec = {p.key: p for p in PARAMS}.get(key)
-    if spec is None or spec.choices is not None:
+    if spec is None or (spec.choices is not None and key not in CHOICE_KEYS):
         raise DesignError("param", f"{key!r} cannot be varied for a {design.tooth['form']} tooth: one of "
                           + ", ".join(keys(design)))
     return spec
@@ -84,6 +88,14 @@ def check_values(design, key, values):
     DesignError names the key when one is not a number."""
     spec = _spec(design, key)
     out = []
+    if spec.choices:  # names: each one of the choices, repeats dropped
+        for v in values:
+            spec.check(v)
+            if v not in out:
+                out.append(v)
+        if not out:
+            raise DesignError(key, "no values to study")
+        return out
     for v in values:
         try:
             x = float(v)
@@ -311,7 +323,7 @@ def table(study):
     width = [max(12, len(h)) for h in heads]
     lines = ["  ".join(f"{h:>{w}}" for h, w in zip(heads, width)) + "  verdict"]
     for r in study.table_rows():
-        cells = [f"{r[p]:>{w}.6g}" for p, w in zip(params, width)]
+        cells = [f"{r[p]:>{w}}" if isinstance(r[p], str) else f"{r[p]:>{w}.6g}" for p, w in zip(params, width)]
         for (key, _, _, scale), w in zip(COLUMNS, width[len(params):]):
             if r[key] is None:
                 cells.append(f"{'-':>{w}}")

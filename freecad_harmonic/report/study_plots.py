@@ -35,9 +35,22 @@ def _label(key):
     return key.replace("tooth.", "tooth ").replace("_", " ")
 
 
+def _axis(values):
+    """(positions, tick names): numbers as they are; names (a wave generator) at 0, 1, ..."""
+    if all(isinstance(v, str) for v in values):
+        return np.arange(len(values), dtype=float), list(values)
+    return np.array(values, dtype=float), None
+
+
+def _name_ticks(ax, names, axis="x"):
+    if names:
+        getattr(ax, f"set_{axis}ticks")(range(len(names)))
+        getattr(ax, f"set_{axis}ticklabels")([n.replace("_", " ") for n in names], fontsize=7, rotation=20)
+
+
 def draw_study(fig, study):
     ax0, ax1, ax3 = fig.subplots(1, 3, gridspec_kw={"width_ratios": [1.2, 1, 1]})
-    values = np.array(study.values, dtype=float)
+    values, names = _axis(study.values)
     norm = Normalize(values.min(), values.max() if values.max() > values.min() else values.min() + 1)
     cmap = colormaps["viridis"]
     for v, row in zip(values, study.rows):
@@ -50,20 +63,22 @@ def draw_study(fig, study):
     ax0.set_xlabel("X_G [mm]")
     ax0.set_ylabel("Y_G - r_G [mm]")
     ax0.set_title("envelopes (solid) and final profiles (dashed)", fontsize=9)
-    fig.colorbar(ScalarMappable(norm, cmap), ax=ax0, label=_label(study.param), shrink=0.8)
+    bar = fig.colorbar(ScalarMappable(norm, cmap), ax=ax0, label=_label(study.param), shrink=0.8)
+    _name_ticks(bar.ax, names, "y")
 
     ok = [i for i, r in enumerate(study.rows) if r["figures"]]
     x = values[ok]
     fig_of = lambda key, scale: np.array([study.rows[i]["figures"][key] * scale for i in ok])  # noqa: E731
+    line = "-" if names is None else "o"  # names are not a scale: points, no lines between them
     if ok:
-        ax1.plot(x, fig_of("meshing_depth", 1e3), "-", color="tab:blue", lw=1, label="meshing depth [um]")
-        ax1.plot(x, fig_of("max_meshing_out_gap", 1e3), "-", color="tab:purple", lw=1,
+        ax1.plot(x, fig_of("meshing_depth", 1e3), line, color="tab:blue", lw=1, ms=4, label="meshing depth [um]")
+        ax1.plot(x, fig_of("max_meshing_out_gap", 1e3), line, color="tab:purple", lw=1, ms=4,
                  label="largest meshing-out gap [um]")
     ax1.set_xlabel(_label(study.param))
     ax1.set_ylabel("um")
     ax2 = ax1.twinx()
     if ok:
-        ax2.plot(x, fig_of("teeth_in_contact", 1.0), "-", color="0.2", lw=1.2, label="tooth pairs in contact")
+        ax2.plot(x, fig_of("teeth_in_contact", 1.0), line, color="0.2", lw=1.2, label="tooth pairs in contact")
         colours = [VERDICT_COLOURS[study.rows[i]["verdict"]] for i in ok]
         ax2.scatter(x, fig_of("teeth_in_contact", 1.0), c=colours, s=22, zorder=5, edgecolors="k", linewidths=0.3)
     ax2.set_ylabel("tooth pairs in contact (weaker flank)")
@@ -79,22 +94,26 @@ def draw_study(fig, study):
     ax1.grid(alpha=0.3)
     refused = len(study.rows) - len(ok)
     ax1.set_title(f"{len(study.rows)} designs, {refused} refused (shaded; the table says why)", fontsize=9)
-    _draw_load(ax3, study, x, ok)
+    _draw_load(ax3, study, x, ok, names is not None)
+    for ax in (ax1, ax3):
+        _name_ticks(ax, names)
     fig.tight_layout()
 
 
-def _draw_load(ax, study, x, ok):
-    """Rated and ratcheting torque (N m) and the mesh's stiffness against the value."""
+def _draw_load(ax, study, x, ok, points=False):
+    """Rated and ratcheting torque (N m) and the mesh's stiffness against the value
+    (``points``: markers only, for values that are names)."""
     def of(key):
         return np.array([np.nan if study.rows[i]["figures"].get(key) is None else study.rows[i]["figures"][key]
                          for i in ok], dtype=float)
 
     if ok and "rated_torque_Nm" in study.rows[ok[0]]["figures"]:
-        ax.plot(x, of("rated_torque_Nm"), "o-", color="tab:red", ms=3, lw=1.2, label="rated torque [N m]")
-        ax.plot(x, of("ratcheting_torque_Nm"), "s--", color="tab:orange", ms=3, lw=1,
+        ax.plot(x, of("rated_torque_Nm"), "o" if points else "o-", color="tab:red", ms=3, lw=1.2,
+                label="rated torque [N m]")
+        ax.plot(x, of("ratcheting_torque_Nm"), "s" if points else "s--", color="tab:orange", ms=3, lw=1,
                 label="ratcheting torque [N m]")
         twin = ax.twinx()
-        twin.plot(x, of("stiffness_Nm_per_rad") / 1e3, "^-", color="tab:blue", ms=3, lw=1,
+        twin.plot(x, of("stiffness_Nm_per_rad") / 1e3, "^" if points else "^-", color="tab:blue", ms=3, lw=1,
                   label="stiffness K2 [kN m/rad]")
         twin.set_ylabel("mesh stiffness K2, 9 to 30 N m [kN m/rad]", color="tab:blue")
         limited = [study.rows[i]["figures"].get("limited_by") for i in ok]
@@ -113,7 +132,7 @@ def _draw_load(ax, study, x, ok):
 
 def draw_map(fig, study):
     axes = fig.subplots(2, 2).ravel()
-    x, y = np.array(study.values, dtype=float), np.array(study.values2, dtype=float)
+    (x, xnames), (y, ynames) = _axis(study.values), _axis(study.values2)
     verdict = study.verdict_grid()
     for ax, key in zip(axes, MAP_FIGURES):
         title, scale, unit = TITLES[key]
@@ -129,6 +148,8 @@ def draw_map(fig, study):
                                        hatch=".." if code == 1 else "xx", lw=0.4, edgecolor="k"))
         ax.set_xlabel(_label(study.param))
         ax.set_ylabel(_label(study.param2))
+        _name_ticks(ax, xnames)
+        _name_ticks(ax, ynames, "y")
         ax.set_title(title, fontsize=9)
     handles = [Patch(facecolor="white", edgecolor="k", hatch="..", label="warnings"),
                Patch(facecolor="white", edgecolor="k", hatch="xx", label="fails"),

@@ -150,8 +150,8 @@ def _wg(design, r_n, omega):
     args = (r_n, omega * design.module, design.z_flex, design.z_circular)
     if design.wave_generator == "cosine":
         return Cosine(*args)
-    from freecad_harmonic.core.design import _ellipse_b
-    return Ellipse(*args, b=_ellipse_b(r_n + omega * design.module, r_n))
+    from freecad_harmonic.core.kinematics import ellipse_b
+    return Ellipse(*args, b=ellipse_b(r_n + omega * design.module, 2 * np.pi * r_n))
 
 
 def test_default_ring_as_built_meshes_without_penetration(doc, tmp_path):

@@ -33,12 +33,12 @@ def test_bodies_are_valid_concentric_and_follow_the_placement(full):
 def test_bearing_thickness_draws_the_bearing_and_a_bad_one_keeps_the_shape(full):
     """BearingThickness sets the bearing's band (its area ~ perimeter x t_b: twice the
     thickness, about twice the volume); an impossible one is one line in Status, naming
-    the property, and the bodies stay as they were."""
+    the key, and the bodies stay as they were."""
     doc = full.Document
     wg = doc.getObject(full.WaveGeneratorBody)
     d = full.Proxy.result(full).design
     cam, bearing = wg.Shape.Solids
-    t_b = bodies.default_bearing(d)
+    t_b = d.bearing
     full.BearingThickness = 2 * t_b
     doc.recompute()
     thick = wg.Shape.Solids[1].Volume
@@ -48,7 +48,7 @@ def test_bearing_thickness_draws_the_bearing_and_a_bad_one_keeps_the_shape(full)
     assert wg.Shape.Solids[0].Volume + thick == pytest.approx(cam.Volume + bearing.Volume, rel=1e-6)
     full.BearingThickness = d.r_m
     doc.recompute()
-    assert full.Status.startswith("error") and "BearingThickness" in full.Status and "\n" not in full.Status
+    assert full.Status.startswith("error") and "bearing_thickness" in full.Status and "\n" not in full.Status
     assert wg.Shape.Solids[1].Volume == pytest.approx(thick)
 
 

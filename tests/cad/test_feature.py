@@ -148,6 +148,25 @@ def test_restore_adds_missing_properties(drive):
     assert "MeshingOutGap" in drive.PropertiesList
 
 
+def test_an_older_files_wave_generator_list_gains_the_new_ones(drive):
+    """A file saved with two wave generators reopens with every one, its own kept;
+    a roller drive then recomputes with its rollers as the wave-generator body."""
+    from freecad_harmonic.core.design import PARAMS
+
+    drive.WaveGenerator = ["ellipse", "cosine"]
+    drive.WaveGenerator = "cosine"
+    drive.Proxy._ensure_properties(drive)
+    choices = next(p.choices for p in PARAMS if p.key == "wave_generator")
+    assert drive.getEnumerationsOfProperty("WaveGenerator") == list(choices)
+    assert drive.WaveGenerator == "cosine"
+    drive.WaveGenerator = "four_rollers"
+    drive.ContactAngle = 25.0
+    drive.ShowWaveGenerator = True
+    drive.Document.recompute()
+    assert drive.Status.startswith("ok"), drive.Status
+    assert len(drive.Document.getObject(drive.WaveGeneratorBody).Shape.Solids) == 4
+
+
 def test_spreadsheet_expressions_drive_the_solid(drive):
     doc = drive.Document
     sheet = doc.addObject("Spreadsheet::Sheet", "Sheet")

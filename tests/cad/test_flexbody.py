@@ -73,7 +73,7 @@ def test_ring_flexspline_and_wave_generator_are_single_valid_solids(z_flex, modu
     # (Steiner), L_outer the perimeter of the flexspline's bore, measured here on a fine polyline
     from freecad_harmonic.core.flexspline import neutral_offset_curve
 
-    t_b = bodies.default_bearing(d)
+    t_b = d.bearing
     bore = neutral_offset_curve(wg, d.bore_offset, 0.0, samples=20000)
     perimeter = np.hypot(*np.diff(np.vstack([bore, bore[:1]]), axis=0).T).sum()
     assert bearing.Volume / width == pytest.approx(perimeter * t_b - math.pi * t_b ** 2, rel=1e-3)
@@ -81,8 +81,42 @@ def test_ring_flexspline_and_wave_generator_are_single_valid_solids(z_flex, modu
     x, y = bore.T
     inside = 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) - math.pi * (bodies.CAM_BORE * d.r_m) ** 2
     assert (cam.Volume + bearing.Volume) / width == pytest.approx(inside, rel=1e-5)
-    with pytest.raises(Exception, match="BearingThickness"):
-        bodies.wave_generator(d, wg, width, bearing=d.r_m)
+    with pytest.raises(Exception, match="bearing_thickness"):
+        bodies.wave_generator(d.replace(bearing_thickness=d.r_m), wg, width)
+
+
+@pytest.mark.parametrize("kind", ["cam", "cam_polynomial", "two_rollers", "four_rollers", "disc"])
+def test_real_wave_generators_are_drawn_as_built(kind):
+    """A cam: cam and bearing, the cam's outline the cam the neutral curve was made from
+    (semi-axes a - d and b - d on the axes, d = t_b + the bore's depth below the neutral
+    layer). Rollers and discs: one cylinder each (pi r^2 x its width), touching the
+    flexspline's bore and never crossing it (shapely on a dense bore polygon)."""
+    from shapely.geometry import Point, Polygon
+    from freecad_harmonic.core.flexspline import neutral_offset_curve
+    from freecad_harmonic.core.kinematics import rolling_elements
+
+    d = Design(wave_generator=kind)
+    wg = wave_generator(d)
+    width = 2.0
+    gen = bodies.wave_generator(d, wg, width)
+    assert gen.isValid()
+    if kind.startswith("cam"):
+        cam, bearing = gen.Solids
+        off = d.bearing - d.bore_offset
+        box = cam.BoundBox
+        assert box.YMax == pytest.approx(d.a - off, abs=1e-5) and box.XMax == pytest.approx(d.b - off, abs=1e-4)
+        return
+    circles = rolling_elements(d, wg)
+    assert len(gen.Solids) == len(circles)
+    share = 0.5 if kind == "disc" else 1.0
+    for solid, (x, y, r) in zip(gen.Solids, circles):
+        assert solid.Volume == pytest.approx(math.pi * r * r * width * share, rel=1e-9)
+        assert solid.BoundBox.Center.x == pytest.approx(x, abs=1e-9)
+    bore = Polygon(neutral_offset_curve(wg, d.bore_offset, samples=20000))
+    for x, y, r in circles:
+        disc = Point(x, y).buffer(r, 2048)
+        assert disc.difference(bore).area < 1e-6 * disc.area  # inside the bore
+        assert bore.exterior.distance(Point(x, y)) == pytest.approx(r, abs=1e-4 * d.module)  # touching it
 
 
 def test_circular_spline_step_round_trip(drive, tmp_path):

@@ -171,3 +171,26 @@ def test_a_missing_tooth_file_keeps_the_shape_and_names_the_file(tmp_path):
         assert drive.Shape.Volume == pytest.approx(volume) and drive.Shape.isValid()
     finally:
         App.closeDocument(doc.Name)
+
+
+def test_the_readmes_first_command_writes_what_it_says(tmp_path):
+    """The build of the README's first command, as written there (from a fresh folder):
+    exit 0 and every file its comment names in ./out/default, the wave generator as
+    its cam and bearing."""
+    import re
+    import Part
+
+    text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    line = next(l for l in text.splitlines() if l.startswith("apt-get update"))
+    command = line.split("&&")[-1].split()
+    assert command[:3] == ["/usr/bin/python3", "-m", "freecad_harmonic"]
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    proc = subprocess.run([sys.executable] + command[1:], cwd=tmp_path, capture_output=True, text=True,
+                          timeout=900, env=env)
+    assert proc.returncode == 0, proc.stderr
+    out = tmp_path / re.search(r"--out (\S+)", line).group(1)
+    for name in ("drive.FCStd", "circular_spline.step", "flexspline.step", "wave_generator.step", "bore.dxf",
+                 "report.json", "envelope.png"):
+        assert (out / name).stat().st_size > 0, name
+    assert len(Part.read(str(out / "wave_generator.step")).Solids) == 2
+    assert "interference of the solids: none" in proc.stdout

@@ -31,7 +31,8 @@ def designs(draw):
     e = draw(st.sampled_from([0.0, 0.5, 1.45])) * m
     data = {"module": m, "z_flex": z, "z_circular": z + diff,
             "omega_star": draw(st.floats(0.8, 1.2)) * diff / 2,
-            "wave_generator": draw(st.sampled_from(["ellipse", "cosine"])), "neutral_offset": e}
+            "wave_generator": draw(st.sampled_from(["ellipse", "cosine", "cam", "cam_polynomial", "two_rollers",
+                                                    "four_rollers", "disc"])), "neutral_offset": e}
     if form in ("double_arc", "involute", "s_tooth", "tri_arc"):
         data["tooth"] = {"form": form}
     else:

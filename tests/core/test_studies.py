@@ -188,6 +188,26 @@ def test_sweep_cli_map_and_tooth_key(tmp_path):
     assert (out / "study.png").stat().st_size > 30000 and "verdict" in (out / "sweep.csv").read_text()
 
 
+def test_the_wave_generator_can_be_studied_by_name(tmp_path):
+    """Each name is one design, in the order given; a name not in the list is refused in
+    one line; the rows equal the designs run one by one; the picture is drawn."""
+    d = Design(module=0.5, z_flex=100, z_circular=102, rays=1000)
+    assert "wave_generator" in study.keys(d) and "body_type" not in study.keys(d)
+    with pytest.raises(DesignError, match="^wave_generator: 'roller' is not allowed: one of 'ellipse'"):
+        study.check_values(d, "wave_generator", ["cam", "roller"])
+    with Runner(workers=1) as r:
+        s = study.run(d, "wave_generator", ["disc", "cam", "disc"], runner=r)
+    assert s.values == ["disc", "cam"]
+    for name, row in zip(s.values, s.rows):
+        alone = run_design(d.replace(wave_generator=name)).figures
+        assert row["figures"]["teeth_in_contact"] == pytest.approx(alone["teeth_in_contact"], rel=1e-3)
+    lines = study.table(s).splitlines()
+    assert lines[1].split()[0] == "disc" and lines[2].split()[0] == "cam"
+    from freecad_harmonic.report import study_plots
+    study_plots.study_figure(s, str(tmp_path / "study.png"))
+    assert (tmp_path / "study.png").stat().st_size > 30000
+
+
 def test_sweep_cli_refuses_an_unknown_key_in_one_line(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "sweep", "--param", "tooth.nope", "--values",
                            "1", "--out", str(tmp_path / "x")], cwd=ROOT, capture_output=True, text=True)
@@ -292,6 +312,11 @@ def test_bad_optimiser_input_is_one_line():
         opt.Problem(d, [("omega_star", 2.0, 1.0)])
     with pytest.raises(DesignError, match="z_flex: integer"):
         opt.Problem(d, [("z_flex", 100, 300)])
+    with pytest.raises(DesignError, match="^wave_generator: a choice cannot be optimised"):
+        opt.Problem(d, [("wave_generator", None, None)])
+    # a real wave generator's own number is a variable like any other
+    rollers = opt.Problem(d.replace(wave_generator="four_rollers"), [("contact_angle", None, None)])
+    assert rollers.variables == [("contact_angle", 15.0, 40.0)]  # 30 -+ 15, inside 5..40
 
 
 def test_optimize_cli_writes_a_design_that_envelope_accepts(tmp_path):
