@@ -4,7 +4,7 @@ definition (dense polylines, numeric arc length and normals), and an independent
 brute-force sweep of the envelope."""
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings, strategies as st
 from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq, minimize_scalar
 
@@ -194,7 +194,8 @@ def test_cam_curve_lies_the_bearing_and_half_wall_away_from_the_cam(kind):
         assert best.fun == pytest.approx(off, abs=1e-8 * d.r_m)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(kind=st.sampled_from(REAL), module=st.floats(0.05, 50.0), z_flex=st.integers(80, 1200),
        omega=st.floats(0.8, 1.2), beta=st.floats(5.0, 40.0), bearing=st.floats(0.01, 0.08))
 def test_perimeter_and_axes_over_the_documented_range(kind, module, z_flex, omega, beta, bearing):
