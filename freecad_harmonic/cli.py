@@ -151,7 +151,9 @@ class _Progress:
 def design_from_args(args, extra_keys=()):
     """The design dict from --config plus command-line overrides (not yet validated).
 
-    Keys in ``extra_keys`` (CAD-only parameters) are split off and returned apart.
+    Keys in ``extra_keys`` (CAD-only parameters) are split off and returned apart; the
+    design file's ``stress`` object (the flexspline's material and stress settings) is
+    read by the commands that use it (stress, load) and left aside by the others.
     """
     data = read_config(args.config) if args.config else {}
     tooth = data.get("tooth")
@@ -160,6 +162,7 @@ def design_from_args(args, extra_keys=()):
         # a tooth file named in a design file is relative to that file, as a reader of it expects
         data["tooth"] = dict(tooth, file=os.path.join(os.path.dirname(os.path.abspath(args.config)), tooth["file"]))
     extra = {k: data.pop(k) for k in list(data) if k in extra_keys}
+    data.pop("stress", None)
     for p in PARAMS:
         value = getattr(args, p.key)
         if value is not None:

@@ -124,14 +124,66 @@ def check_solid(name, body, count=1):
         raise DesignError(name, f"{problem}; nothing was written")
 
 
+#: STL chord tolerance, in multiples of the module (0.02 mm at m = 1, 4 um at m = 0.2):
+#: far below a printer's resolution
+STL_TOLERANCE = 0.02
+
+
 def export_stl(shape, path, module):
-    """STL with a chord tolerance of m / 50 (4 um at m = 0.2), far below print resolution."""
+    """STL of ``shape`` within a chord tolerance of STL_TOLERANCE m. A prism along Z (the
+    circular spline, a ring flexspline, a wave generator's parts) is meshed from its
+    section: each bottom face's wires discretised to the tolerance, joined into one
+    polygon with its holes (shapely), extruded with straight edges, so that the mesh
+    has a vertex where the tolerance needs one and not at every knot of the fitted
+    B-splines (the default circular spline at m = 1: 81 MB by OCC's own mesher, about
+    1 MB this way). Other solids (a cup or hat) go to OCC's mesher."""
+    import Mesh
     import MeshPart
 
-    mesh = MeshPart.meshFromShape(Shape=shape, LinearDeflection=module / 50, AngularDeflection=0.35,
-                                  Relative=False)
+    tol = STL_TOLERANCE * module
+    section = _prism_section(shape, tol)
+    if section is not None:
+        mesh = Mesh.Mesh()
+        for solid in section:
+            mesh.addMesh(MeshPart.meshFromShape(Shape=solid, LinearDeflection=tol, AngularDeflection=0.5,
+                                                Relative=False))
+    else:
+        mesh = MeshPart.meshFromShape(Shape=shape, LinearDeflection=tol, AngularDeflection=0.35, Relative=False)
     mesh.write(path)
     return mesh
+
+
+def _prism_section(shape, tol):
+    """The solids of polygonal prisms that stand for ``shape`` within ``tol`` (mm), or
+    None when it is not a prism along Z (a face neither flat across Z nor upright)."""
+    import FreeCAD as App
+    import Part
+    from shapely.geometry import Polygon
+    from shapely.ops import unary_union
+
+    out = []
+    for solid in shape.Solids:
+        box = solid.BoundBox
+        polygons = []
+        for face in solid.Faces:
+            normal = face.normalAt(*face.ParameterRange[::2])
+            flat = isinstance(face.Surface, Part.Plane) and abs(abs(normal.z) - 1) < 1e-9
+            if flat and abs(face.BoundBox.ZMax - box.ZMin) < 1e-9:
+                rings = [[(p.x, p.y) for p in w.discretize(Deflection=tol)] for w in face.Wires]
+                polygons.append(Polygon(rings[0], rings[1:]))
+            elif not flat and (abs(normal.z) > 1e-9 or abs(face.BoundBox.ZLength - box.ZLength) > 1e-9):
+                return None
+        # the sectors share their radial edges: grown and shrunk back by a hair (mitred,
+        # 1e-3 of the tolerance) they join into one polygon without slivers between them
+        eps = 1e-3 * tol
+        union = unary_union([q.buffer(eps, join_style=2) for q in polygons]).buffer(-eps, join_style=2)
+        for poly in getattr(union, "geoms", [union]):
+            poly = poly.simplify(10 * eps)  # no hair-length segments from the mitres
+            wires = [Part.makePolygon([App.Vector(x, y, box.ZMin) for x, y in ring.coords])
+                     for ring in [poly.exterior] + list(poly.interiors)]
+            face = Part.makeFace(wires, "Part::FaceMakerBullseye")
+            out.append(face.extrude(App.Vector(0, 0, box.ZLength)))
+    return out
 
 
 def stress(data, cad=None, settings=None, out="out", progress=None, inputs=()):

@@ -119,6 +119,25 @@ def test_real_wave_generators_are_drawn_as_built(kind):
         assert bore.exterior.distance(Point(x, y)) == pytest.approx(r, abs=1e-4 * d.module)  # touching it
 
 
+def test_stl_is_small_closed_and_within_its_tolerance(drive, tmp_path):
+    """The circular spline's STL: one closed, oriented mesh without non-manifold edges or
+    self-intersections, its volume within tolerance x perimeter x width of the exact
+    one (every chord is within the tolerance of the section's boundary), a few MB."""
+    import Mesh
+    from freecad_harmonic.cad.headless import STL_TOLERANCE, export_stl
+
+    m = drive.Proxy.result(drive).design.module
+    path = tmp_path / "cs.stl"
+    export_stl(drive.Shape, str(path), m)
+    mesh = Mesh.Mesh(str(path))
+    assert mesh.isSolid() and not mesh.hasNonManifolds() and not mesh.hasSelfIntersections()
+    box = drive.Shape.BoundBox
+    bottom = [f for f in drive.Shape.Faces if isinstance(f.Surface, Part.Plane) and abs(f.BoundBox.ZMax - box.ZMin) < 1e-9]
+    perimeter = sum(e.Length for f in bottom for e in f.Edges) / 2  # below the boundary's length: a stricter bound
+    assert abs(mesh.Volume - drive.CircularSplineVolume) < STL_TOLERANCE * m * perimeter * box.ZLength
+    assert path.stat().st_size < 5e6
+
+
 def test_circular_spline_step_round_trip(drive, tmp_path):
     """Read back as one valid solid of the same few faces (the end faces in sectors)."""
     path = str(tmp_path / "cs.step")

@@ -194,3 +194,33 @@ def test_the_readmes_first_command_writes_what_it_says(tmp_path):
         assert (out / name).stat().st_size > 0, name
     assert len(Part.read(str(out / "wave_generator.step")).Solids) == 2
     assert "interference of the solids: none" in proc.stdout
+
+
+def test_the_printable_example_builds_as_the_readme_says(tmp_path):
+    """docs/examples/printable.json through the README's own build line: the flexspline's
+    bore is the bearing's 90 mm outer ring, the cam's perimeter the 70 mm inner ring's
+    (the bearing keeps its length on the cam), the built solids do not interfere and
+    the circular spline's and flexspline's STL are closed meshes."""
+    import math
+    import Mesh
+    from freecad_harmonic.core import Design
+
+    data = json.load(open(os.path.join(ROOT, "docs", "examples", "printable.json")))
+    assert set(data.pop("stress")) == {"youngs_modulus", "poisson_ratio", "ultimate_strength", "fatigue_limit"}
+    d = Design.from_dict(data)
+    assert 2 * (d.r_m + d.bore_offset) == pytest.approx(90.0, abs=1e-3)
+    cam = 2 * math.pi * (d.r_m - (d.bearing - d.bore_offset))
+    assert cam == pytest.approx(math.pi * 70.0, rel=1e-4)
+    text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    line = next(l for l in text.splitlines() if "printable.json" in l and " build " in l)
+    command = line.split()
+    out = tmp_path / command[command.index("--out") + 1]
+    command[command.index("--out") + 1] = str(out)  # the repository's own docs/examples, the output here
+    proc = subprocess.run([sys.executable] + command[1:], cwd=ROOT, capture_output=True, text=True, timeout=900,
+                          env=dict(os.environ, PYTHONPATH=ROOT))
+    assert proc.returncode == 0, proc.stderr
+    assert "interference of the solids: none" in proc.stdout
+    for name in ("circular_spline", "flexspline"):
+        mesh = Mesh.Mesh(str(out / f"{name}.stl"))
+        assert mesh.isSolid() and not mesh.hasNonManifolds(), name
+        assert (out / f"{name}.stl").stat().st_size < 5e6
