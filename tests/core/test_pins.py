@@ -99,11 +99,12 @@ def test_the_standard_pin_over_an_involute_flexspline_is_the_classic_formula(z_f
     assert std["dimension"] == pytest.approx(dimension, abs=4e-4 * d.module)
 
 
-@pytest.mark.parametrize("config", [None, "asymmetric.json"])
-def test_the_standard_pins_touch_both_flanks_and_cut_nothing(config):
-    """On the default and the asymmetric example: each gauge pin differs from the ideal
-    one by at most half a step, and its circle (shapely) is d / 2 from both flanks of
-    its space and from everything else no nearer."""
+@pytest.mark.parametrize("config, module", [(None, None), ("asymmetric.json", None), (None, 0.05), (None, 50.0)])
+def test_the_standard_pins_touch_both_flanks_and_cut_nothing(config, module):
+    """On the default and the asymmetric example, and at both ends of the module range
+    (at m 0.05 a 0.01 mm step is a sixth of the pin): each gauge pin differs from the
+    ideal one by at most half a step, and its circle (shapely) is d / 2 from both flanks
+    of its space and from everything else no nearer."""
     import json
     import os
 
@@ -112,6 +113,8 @@ def test_the_standard_pins_touch_both_flanks_and_cut_nothing(config):
     if config:
         with open(os.path.join(root, "docs", "examples", config)) as f:
             data = json.load(f)
+    if module:
+        data["module"] = module
     r = run_design(Design.from_dict(data))
     d = r.design
     cs, fs = pins.circular_spline(r), pins.flexspline(r)
