@@ -6,6 +6,7 @@
    every segment in Python loops) as the baseline, timed on a subset of rays and
    scaled to the full ray count (its cost is linear in the rays).
 4. The default command line as a fresh process.
+5. Each wave generator: its curve, its poses, the engine.
 """
 import os
 import platform
@@ -46,6 +47,26 @@ def default_design():
     stages("1. default design (m = 0.2, Z_F = 200, Z_R = 202, omega* = 1, double arc)", Design())
     stages("1b. sharp-cornered custom tooth (5 straight segments, default gear)",
            Design.from_dict({"tooth": {"form": "custom", "points": SHARP}}))
+
+
+def wave_generators(repeat=7):
+    """5. Each wave generator: building its curve (perimeter solve, cold: the lru cache
+    cleared), 100,001 poses, and the whole engine on the default design."""
+    from freecad_harmonic.core import kinematics
+
+    print("5. wave generators on the default design: curve build (cold), 100,001 poses, engine (median):")
+    phi = np.linspace(-np.pi, np.pi, 100001)
+    for kind in ("ellipse", "cosine", "cam", "cam_polynomial", "two_rollers", "four_rollers", "disc"):
+        d = Design(wave_generator=kind)
+
+        def build():
+            kinematics._curve_quarter.cache_clear()
+            return wave_generator(d)
+        wg = build()
+        totals = [run_design(d).timings["total"] for _ in range(3)]
+        print(f"   {kind:15s} build {median_ms(build, repeat):7.1f} ms   poses {median_ms(lambda: wg.pose(phi), repeat):7.1f} ms"
+              f"   engine (nominal omega*) {1e3 * statistics.median(totals):6.0f} ms"
+              f"   run_design with the omega* band {median_ms(lambda: run_design(d), 3):6.0f} ms")
 
 
 def cli_process(repeat=7):
@@ -137,4 +158,5 @@ if __name__ == "__main__":
     default_design()
     scaling()
     baseline()
+    wave_generators()
     cli_process()

@@ -132,43 +132,44 @@ STL_TOLERANCE = 0.02
 def export_stl(shape, path, module):
     """STL of ``shape`` within a chord tolerance of STL_TOLERANCE m. A prism along Z (the
     circular spline, a ring flexspline, a wave generator's parts) is meshed from its
-    section: each bottom face's wires discretised to the tolerance, joined into one
-    polygon with its holes (shapely), extruded with straight edges, so that the mesh
-    has a vertex where the tolerance needs one and not at every knot of the fitted
-    B-splines (the default circular spline at m = 1: 81 MB by OCC's own mesher, about
-    1 MB this way). Other solids (a cup or hat) go to OCC's mesher."""
-    import Mesh
+    section: each bottom face's wires discretised to the tolerance and joined into
+    polygons with their holes (shapely); the two caps are OCC's triangulation of those
+    polygons and the walls two triangles per polygon edge (OCC's mesher of the
+    extruded polygon takes 14 s on the default flexspline's 23,000 wall faces, this
+    7 s, most of it the caps; its circular spline 0.5 s), so that the mesh has a
+    vertex where the tolerance needs one and not at every knot of the fitted B-splines
+    (the circular spline at m = 1: 81 MB by OCC's mesher of the solid, 0.27 MB this way).
+    Other solids (a cup or hat) go to OCC's mesher."""
     import MeshPart
 
     tol = STL_TOLERANCE * module
-    section = _prism_section(shape, tol)
-    if section is not None:
-        mesh = Mesh.Mesh()
-        for solid in section:
-            mesh.addMesh(MeshPart.meshFromShape(Shape=solid, LinearDeflection=tol, AngularDeflection=0.5,
-                                                Relative=False))
-    else:
+    mesh = _prism_mesh(shape, tol)
+    if mesh is None:
         mesh = MeshPart.meshFromShape(Shape=shape, LinearDeflection=tol, AngularDeflection=0.35, Relative=False)
     mesh.write(path)
     return mesh
 
 
-def _prism_section(shape, tol):
-    """The solids of polygonal prisms that stand for ``shape`` within ``tol`` (mm), or
-    None when it is not a prism along Z (a face neither flat across Z nor upright)."""
+def _prism_mesh(shape, tol):
+    """The closed mesh of ``shape`` as prisms over its polygonal section (within ``tol``
+    mm), or None when it is not a prism along Z (a face neither flat across Z nor upright)."""
     import FreeCAD as App
+    import Mesh
+    import MeshPart
     import Part
     from shapely.geometry import Polygon
+    from shapely.geometry.polygon import orient
     from shapely.ops import unary_union
 
-    out = []
+    triangles = []
     for solid in shape.Solids:
         box = solid.BoundBox
+        z0, z1 = box.ZMin, box.ZMax
         polygons = []
         for face in solid.Faces:
             normal = face.normalAt(*face.ParameterRange[::2])
             flat = isinstance(face.Surface, Part.Plane) and abs(abs(normal.z) - 1) < 1e-9
-            if flat and abs(face.BoundBox.ZMax - box.ZMin) < 1e-9:
+            if flat and abs(face.BoundBox.ZMax - z0) < 1e-9:
                 rings = [[(p.x, p.y) for p in w.discretize(Deflection=tol)] for w in face.Wires]
                 polygons.append(Polygon(rings[0], rings[1:]))
             elif not flat and (abs(normal.z) > 1e-9 or abs(face.BoundBox.ZLength - box.ZLength) > 1e-9):
@@ -178,12 +179,25 @@ def _prism_section(shape, tol):
         eps = 1e-3 * tol
         union = unary_union([q.buffer(eps, join_style=2) for q in polygons]).buffer(-eps, join_style=2)
         for poly in getattr(union, "geoms", [union]):
-            poly = poly.simplify(10 * eps)  # no hair-length segments from the mitres
-            wires = [Part.makePolygon([App.Vector(x, y, box.ZMin) for x, y in ring.coords])
-                     for ring in [poly.exterior] + list(poly.interiors)]
-            face = Part.makeFace(wires, "Part::FaceMakerBullseye")
-            out.append(face.extrude(App.Vector(0, 0, box.ZLength)))
-    return out
+            poly = orient(poly.simplify(10 * eps), 1.0)  # no hair-length segments; outer ring counter-clockwise
+            rings = [list(ring.coords[:-1]) for ring in [poly.exterior] + list(poly.interiors)]
+            wires = [Part.makePolygon([App.Vector(x, y, z0) for x, y in ring + ring[:1]]) for ring in rings]
+            cap = MeshPart.meshFromShape(Shape=Part.makeFace(wires, "Part::FaceMakerBullseye"), LinearDeflection=tol)
+            points, facets = cap.Topology
+            xy = [(p.x, p.y) for p in points]
+            for i, j, k in facets:  # the bottom faces down, the top up
+                a, b, c = xy[i], xy[j], xy[k]
+                ccw = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) > 0
+                lo = (a, c, b) if ccw else (a, b, c)
+                triangles.append([(x, y, z0) for x, y in lo])
+                triangles.append([(x, y, z1) for x, y in lo[::-1]])
+            for ring in rings:  # the walls, outward: the outer ring runs counter-clockwise, the holes clockwise
+                for (ax, ay), (bx, by) in zip(ring, ring[1:] + ring[:1]):
+                    triangles.append([(ax, ay, z0), (bx, by, z0), (bx, by, z1)])
+                    triangles.append([(ax, ay, z0), (bx, by, z1), (ax, ay, z1)])
+    mesh = Mesh.Mesh(triangles)
+    mesh.removeDuplicatedPoints()
+    return mesh
 
 
 def stress(data, cad=None, settings=None, out="out", progress=None, inputs=()):
