@@ -5,6 +5,7 @@ Layers inside the core, each module with one job:
 - :mod:`.design`      the design parameters, their validation and derived values
 - :mod:`.teeth`       flexspline tooth outlines in the neutral-layer frame
 - :mod:`.kinematics`  wave-generator models: the pose of a tooth at angle phi
+- :mod:`.thinring`    thin-ring shapes of roller and disc wave generators
 - :mod:`.envelope`    the swept family and its outer boundary (polar / Cartesian)
 - :mod:`.conjugate`   conjugate points from the envelope equation
 - :mod:`.toothspace`  tip circle, root clearance and backlash: the final space

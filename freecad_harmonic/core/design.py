@@ -2,7 +2,7 @@
 
 Lengths in mm, angles in degrees, clearances as multiples of the module m.
 
-Derived values (DESIGN-NOTES, "Radii"):
+Derived values (radii of the pitch circles and of the neutral layer):
     r_F = m Z_F / 2, r_G = m Z_R / 2, r_m = r_F - e (e from the body, :mod:`.neutral`),
     w0 = omega* m,
     a = r_m + w0; ellipse: b solves 4 a E(1 - b^2/a^2) = 2 pi r_m (the neutral

@@ -1,4 +1,4 @@
-"""The meshing figures a designer reads (DESIGN-NOTES, "Figures a designer reads").
+"""The meshing figures a designer reads.
 
 All lengths in mm, angles in degrees.
 

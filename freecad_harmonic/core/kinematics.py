@@ -3,8 +3,7 @@
 phi is the angle of the tooth's neutral-layer point on the *undeformed* flexspline,
 measured from the major axis; all angles clockwise from +Y, in radians.
 
-A pose is (rho, gamma, psi) (DESIGN-NOTES, "From deformation to the circular-spline
-frame"):
+A pose is (rho, gamma, psi), from the deformed flexspline to the circular-spline frame:
     phi2  = (Z_F / Z_R) phi            circular-spline rotation seen from the WG
     gamma = phi1 - phi2                polar angle of the tooth origin in the CS frame
     psi   = gamma + mu                 tooth-axis angle (the tooth stays normal to

@@ -15,7 +15,7 @@ def test_minor_axis_from_numeric_perimeter():
     perimeter = np.hypot(*np.diff(pts, axis=0).T).sum()
     assert perimeter == pytest.approx(2 * np.pi * d.r_m, rel=1e-9)
     assert abs(b - (d.r_m - d.w0)) > 1e-3  # not the naive r_m - w0
-    assert b == pytest.approx(19.798995, abs=1e-6)  # DESIGN-NOTES' example
+    assert b == pytest.approx(19.798995, abs=1e-6)  # the worked example: a = 20.2 mm, perimeter 2 pi 20 mm
 
 
 @pytest.mark.parametrize("phi_deg", [5, 30, 45, 60, 89])
