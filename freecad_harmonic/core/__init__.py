@@ -7,12 +7,12 @@ Layers inside the core, each module with one job:
 - :mod:`.kinematics`  wave-generator models: the pose of a tooth at angle phi
 - :mod:`.thinring`    thin-ring shapes of roller and disc wave generators
 - :mod:`.envelope`    the swept family and its outer boundary (polar / Cartesian)
-- :mod:`.conjugate`   conjugate points from the envelope equation
 - :mod:`.toothspace`  tip circle, root clearance and backlash: the final space
 - :mod:`.fitting`     polynomial, B-spline and interpolating-spline fits
 - :mod:`.figures`     the meshing figures a designer reads
 - :mod:`.pipeline`    one call that runs all of the above
-- :mod:`.study`       the omega* sweep
+- :mod:`.study`       studies of any parameter, and maps of two
+- :mod:`.load`, :mod:`.ratings`  the loaded mesh and what it is rated by
 """
 from .errors import DesignError
 from .design import Design
