@@ -236,6 +236,12 @@ def cmd_envelope(args):
               f"tolerance), profile shift {row['shift'] * 1e3:+.3f} um, "
               f"thickness {row['thickness'] * 1e3:+.3f} um"
               + (" (generating)" if row["generating"] else ""))
+    dyn = f.get("dynamic_spline")
+    if dyn:
+        print(f"pancake drive: {dyn['text']}")
+        print(f"dynamic spline: meshing depth {dyn['meshing_depth'] * 1e3:.1f} um, {dyn['teeth_in_contact']:.2f} tooth "
+              f"pairs, min clearance {dyn['min_clearance'] * 1e3:.3f} um; its verdict {dyn['verdict']}"
+              + "".join(f"; {text}" for text in dyn["findings"]))
     verdict = result.verdict(limits)
     print(f"verdict: {verdict.overall}" + ("" if verdict.findings else
                                            " (no finding against the thresholds, see report.json)"))

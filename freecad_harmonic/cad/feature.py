@@ -18,7 +18,7 @@ import os
 import FreeCAD as App
 import Part
 
-from ..core import Design, DesignError, bodydims, load, ratings, rims, run_design
+from ..core import Design, DesignError, bodydims, load, pancake, ratings, rims, run_design
 from ..core.design import PARAMS, face_width
 from ..core.kinematics import ROLLING, wave_generator
 from ..core.teeth import FORMS
@@ -229,6 +229,9 @@ class HarmonicDrive:
                  ("FlexsplineVolume", "App::PropertyFloat", "Results",
                   "flexspline volume (mm^3), ring body: the same exact rule; cup or hat: OCC's"),
                  ("WaveGeneratorBody", "App::PropertyString", "Bodies", "name of the wave generator body"),
+                 ("DynamicSplineBody", "App::PropertyString", "Bodies",
+                  "name of the dynamic spline body (Drive pancake: Z_D = Z_F teeth beside the circular spline, "
+                  "turning with the flexspline)"),
                  ("BodyFrames", "App::PropertyEnumeration", "Bodies",
                   "frame of the flexspline and wave-generator bodies: 'circular spline' (placed as they run, "
                   "the default) or 'own' (each in its own frame, its turn left to an assembly's joint: "
@@ -261,6 +264,7 @@ class HarmonicDrive:
         obj.setEditorMode("SketchSignature", 2)
         for name in [o[0] for o in OUTPUTS + PIN_OUTPUTS] + ["Status", "Verdict", "Findings", "TeethInContact",
                                                  "ToothSpaceSketch", "FlexsplineBody", "WaveGeneratorBody",
+                                                 "DynamicSplineBody",
                                                  "InterferenceVolume", "InterferenceAt", "CircularSplineVolume",
                                                  "FlexsplineVolume"] + [o[0] for o in LOAD_OUTPUTS]:
             obj.setEditorMode(name, 1)
@@ -280,7 +284,7 @@ class HarmonicDrive:
             self._show_form_properties(obj)
         if prop == "Placement":  # sketch and bodies follow the drive without a recompute
             for child in (body(obj, "FlexsplineBody"), body(obj, "WaveGeneratorBody"),
-                          body(obj, "ToothSpaceSketch")):
+                          body(obj, "DynamicSplineBody"), body(obj, "ToothSpaceSketch")):
                 if child is not None:
                     child.Placement = obj.Placement
 
@@ -327,7 +331,7 @@ class HarmonicDrive:
     def _bodies(self, obj, result):
         d = result.design
         wg = wave_generator(d)
-        width = built_width(obj, d)
+        width = built_width(obj, d) * (2 if d.drive == "pancake" else 1)  # a pancake's ring spans both splines
         progress = self.progress(obj, d)
         own = getattr(obj, "BodyFrames", BODY_FRAMES[0]) == "own"
         if obj.ShowFlexspline:
@@ -360,6 +364,38 @@ class HarmonicDrive:
         for child in (body(obj, "FlexsplineBody"), body(obj, "WaveGeneratorBody")):
             if child is not None and child.Placement != obj.Placement:  # an unchanged body stays untouched
                 child.Placement = obj.Placement
+
+    def _dynamic_spline(self, obj, result, outer):
+        """A pancake drive's dynamic spline (core.pancake): Z_F teeth cut by its own
+        envelope, beside the circular spline (z from b to 2 b), turned with the
+        flexspline's output at WaveGeneratorAngle (BodyFrames 'own': unturned)."""
+        d = result.design
+        if d.drive != "pancake":
+            child = body(obj, "DynamicSplineBody")
+            if child is not None:  # no longer a pancake drive
+                obj.Document.removeObject(child.Name)
+                obj.DynamicSplineBody = ""
+            return
+        width = built_width(obj, d)
+        own = getattr(obj, "BodyFrames", BODY_FRAMES[0]) == "own"
+        turn = 0.0 if own else output_turn(d, value(obj, "WaveGeneratorAngle"))
+        key = (id(result), width, outer, turn)
+        if getattr(self, "_ds_key", None) == key:
+            return
+        shape = self.dynamic_local(obj, result, outer)
+        m = App.Matrix()
+        m.rotateZ(math.radians(turn))
+        m.move(App.Vector(0, 0, width))
+        shape = shape.transformed(m, True)
+        child = set_body(obj, "DynamicSplineBody", "DynamicSpline", shape)
+        child.Placement = obj.Placement
+        self._ds_key = key
+
+    @staticmethod
+    def dynamic_local(obj, result, outer):
+        """The dynamic spline's solid in its own frame (z from 0 to b, its tooth space 0 on +Y)."""
+        d = result.design
+        return shapes.circular_spline(result.dynamic.pieces, d.z_flex, outer, built_width(obj, d))
 
     @staticmethod
     def progress(obj, design):
@@ -398,17 +434,35 @@ class HarmonicDrive:
         return [interference.check(local, d, result, result.figures.get("sections"),
                                    lambda o: self.curve_of(result, o), a, win) for a in angles_deg]
 
+    def dynamic_interference(self, obj, angles_deg):
+        """Interference of the flexspline teeth with a pancake drive's dynamic spline, in
+        the frame that turns with the flexspline, the major axis at each angle (deg)
+        from the dynamic spline's tooth space 0."""
+        result = self.result(obj)
+        d = result.design
+        outer = rims.check_outer(d, result.figures["circular_spline_root_radius"], value(obj, "OuterDiameter"))
+        local = self.dynamic_local(obj, result, outer)
+        win = interference.windows(local, 0.005 * d.module)
+        view = pancake.view(d)
+        return [interference.check(local, view, result.dynamic, None, lambda o: self.curve_of(result, o), a, win)
+                for a in angles_deg]
+
     def _check_interference(self, obj):
-        found = self.interference(obj)
-        worst = max(found, key=lambda f: f.volume)
+        found = [("", f) for f in self.interference(obj)]
+        if self.result(obj).design.drive == "pancake":
+            found += [("dynamic spline: ", f) for f in self.dynamic_interference(obj, [f.angle_deg for _, f in found])]
+        which, worst = max(found, key=lambda item: item[1].volume)
         obj.InterferenceVolume = worst.volume
         d = self.result(obj).design
+        angles = ", ".join(f"{f.angle_deg:g}" for name, f in found if not name)
         if worst.volume < interference.tolerance(d):
-            obj.InterferenceAt = "none (at " + ", ".join(f"{f.angle_deg:g}" for f in found) + " deg)"
+            both = " of both splines" if len(found) > len(angles.split(", ")) else ""
+            obj.InterferenceAt = f"none{both} (at {angles} deg)"
         else:
             x, y, z = worst.where
-            obj.InterferenceAt = (f"{worst.volume:.4g} mm^3 at wave-generator angle {worst.angle_deg:g} deg, "
-                                  f"near x = {x:.3f}, y = {y:.3f}, z = {z:.3f} mm (drive frame)")
+            frame = "its own frame" if which else "drive frame"
+            obj.InterferenceAt = (f"{which}{worst.volume:.4g} mm^3 at wave-generator angle {worst.angle_deg:g} deg, "
+                                  f"near x = {x:.3f}, y = {y:.3f}, z = {z:.3f} mm ({frame})")
 
     def result(self, obj):
         """The engine result for the object's current design (cached on the design)."""
@@ -455,6 +509,7 @@ class HarmonicDrive:
         obj.CircularSplineVolume = shapes.prism_volume(solid, built_width(obj, d))
         solid.Placement = obj.Placement
         obj.Shape = solid
+        self._dynamic_spline(obj, result, outer)
         self._bodies(obj, result)
         if obj.CheckInterference:
             self._check_interference(obj)
@@ -573,7 +628,7 @@ def adopt(obj, child):
 
 def adopt_all(obj):
     """Move the existing children into the drive's container (after the drive moved)."""
-    for prop in ("FlexsplineBody", "WaveGeneratorBody", "ToothSpaceSketch"):
+    for prop in ("FlexsplineBody", "WaveGeneratorBody", "DynamicSplineBody", "ToothSpaceSketch"):
         child = body(obj, prop)
         if child is not None:
             adopt(obj, child)

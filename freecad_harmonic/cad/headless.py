@@ -1,7 +1,8 @@
 """``python3 -m freecad_harmonic build``: the drive as a FreeCAD document and STEP/STL.
 
 Writes DIR/drive.FCStd, DIR/circular_spline.step, DIR/flexspline.step and
-DIR/wave_generator.step when asked (and .stl of each with --stl), the bore as
+DIR/wave_generator.step when asked (and .stl of each with --stl; a pancake drive also
+DIR/dynamic_spline.step), the bore as
 bore.dxf (SPLINE and ARC entities), bore.svg, bore.csv (and bore_polyline.dxf with
 --dxf-polyline), plus the engine's outputs and pictures (envelope.csv, profile.csv,
 report.json, envelope.png, fit_deviation.png, and sections.png for a cup or hat with
@@ -59,6 +60,8 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
             asm = assembly.make_assembly(obj)
             flexspline = wave_generator_body = True
         parts = [("circular_spline", obj)]
+        if result.design.drive == "pancake":  # the dynamic spline beside it
+            parts.append(("dynamic_spline", doc.getObject(obj.DynamicSplineBody)))
         for flag, prop, name in ((flexspline, "FlexsplineBody", "flexspline"),
                                  (wave_generator_body, "WaveGeneratorBody", "wave_generator")):
             if flag:

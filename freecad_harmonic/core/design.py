@@ -64,6 +64,9 @@ PARAMS = [
           "cam_polynomial: the same on a 3-4-5 polynomial cam; two_rollers, four_rollers (at +-contact_angle), "
           "disc (the ring on two discs over +-contact_angle): thin-ring theory", kind=str,
           choices=("ellipse", "cosine", "cam", "cam_polynomial", "two_rollers", "four_rollers", "disc")),
+    Param("drive", "standard", "", "standard: the circular spline (Z_R) fixed, the flexspline the output; pancake: "
+          "a ring flexspline between two circular splines, the fixed one (Z_R) and the dynamic one (Z_D = Z_F) that "
+          "turns with the flexspline as the output", kind=str, choices=("standard", "pancake")),
     Param("bearing_thickness", 0.0, "mm", "radial thickness t_b of the wave generator's flexible bearing (inner "
           "ring, balls, outer ring; 0: 0.05 d, d = m Z_F): with a cam it sets the cam, and it is the bearing of "
           "the wave-generator body", low=0.0, high=5000.0),
@@ -181,6 +184,9 @@ class Design(_Fields):
             raise DesignError(
                 "z_circular", f"Z_R - Z_F = {diff}: it must be a positive multiple of {WAVES} "
                 f"(the number of waves), e.g. z_circular = {self.z_flex + WAVES}")
+        if self.drive == "pancake" and self.body_type != "ring":
+            raise DesignError("drive", f"a pancake drive has a ring flexspline: allowed body_type ring with drive "
+                              f"pancake, not {self.body_type}")
         if self.neutral_layer == "body" and self.neutral_offset:
             raise DesignError("neutral_offset", f"{self.neutral_offset:g} mm is used with neutral_layer \"offset\" "
                               "only; with \"body\" e comes from the rim and wall: set neutral_layer to offset, or "

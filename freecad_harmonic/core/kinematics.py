@@ -247,8 +247,9 @@ def ring_shape(kind, a, lam, beta):
 _CHECK = np.linspace(0.0, np.pi / 2, 2049)
 
 
-def _solve(make, lo, hi, perimeter):
-    """The parameter in (lo, hi) whose curve ``make(x)`` has the given perimeter."""
+def _solve(make, lo, hi, perimeter, kind):
+    """The parameter in (lo, hi) whose curve ``make(x)`` has the given perimeter;
+    DesignError("omega_star") when none has (the deformation is too large for it)."""
     from scipy.optimize import brentq
 
     def excess(x):
@@ -256,6 +257,11 @@ def _solve(make, lo, hi, perimeter):
         nodes = np.linspace(0.0, np.pi / 2, QUARTER_INTERVALS + 1)
         return 4 * np.sum(_interval_lengths(q, nodes[:-1], nodes[1:])) - perimeter
 
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ends = excess(lo), excess(hi)
+    if not (np.isfinite(ends).all() and ends[0] * ends[1] < 0):
+        raise DesignError("omega_star", f"no {kind} wave generator of this deformation keeps the neutral layer's "
+                          "length (w0 too large for r_m): lower omega*")
     return brentq(excess, lo, hi, xtol=1e-15 * perimeter, rtol=4 * np.finfo(float).eps)
 
 
@@ -274,9 +280,11 @@ def _curve_quarter(kind, r_m, w0, d, beta):
         if not 0 < d < r_m - w0:
             raise DesignError("bearing_thickness", f"the cam would lie {d:.4g} mm inside the neutral layer: "
                               f"allowed t_b + (bore to neutral layer) < r_m - w0 = {r_m - w0:.4g} mm")
-        b_c = _solve(lambda b: offset_polar(polynomial_cam(a_c, b), d), 0.5 * a_c, a_c, perimeter)
+        b_c = _solve(lambda b: offset_polar(polynomial_cam(a_c, b), d), 1e-3 * a_c, a_c, perimeter, kind)
         return offset_polar(polynomial_cam(a_c, b_c), d)
-    lam = _solve(lambda x: offset_polar(ring_shape(kind, a, x, beta)), 0.5 * w0, 1.5 * w0, perimeter)
+    deepest = 1.0 - np.min(thinring.shape(kind, beta, _CHECK)[0])  # the radius stays positive below a / deepest
+    lam = _solve(lambda x: offset_polar(ring_shape(kind, a, x, beta)), 0.0, min(3.0 * w0, 0.99 * a / deepest),
+                 perimeter, kind)
     return offset_polar(ring_shape(kind, a, lam, beta))
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import clearance, coning, envelope, fitting, pins, profile, verify, workshop
+from . import clearance, coning, envelope, fitting, pancake, pins, profile, verify, workshop
 from . import verdict as verdicts
 from .envelope import Boundary
 from .design import SIMPLIFY
@@ -51,6 +51,8 @@ class Result:
     timings: dict = field(default_factory=dict)
     #: cup or hat with sections: per section (theta, clearance) arrays (rad, mm)
     section_curves: list = None
+    #: a pancake drive: the engine's result for its dynamic spline (:mod:`.pancake`)
+    dynamic: object = None
 
     def envelope_points(self):
         b = self.boundary
@@ -176,6 +178,12 @@ def run_design(design, progress=None):
         result.figures["workshop"] = _workshop(result)
         if design.omega_band and design.body_type == "ring":
             result.figures["band"] = _band(design)
+        if design.drive == "pancake":
+            result.dynamic = _dynamic_spline(design)
+            verdict = result.dynamic.verdict()
+            result.figures["dynamic_spline"] = dict(
+                pancake.output(design), verdict=verdict.overall, findings=[f.text for f in verdict.findings],
+                **{k: result.dynamic.figures[k] for k in DYNAMIC_FIGURES})
         return result
     start = time.perf_counter()
     g, result, rows = coning.analyse(design, lambda d: _run_section(d, progress))
@@ -231,6 +239,19 @@ def _workshop(result):
     except (ValueError, IndexError):  # no sign change for brentq, or no flank across the contact radius
         out["pins"] = None
     return out
+
+
+#: the dynamic spline's figures in the pancake drive's report (figures["dynamic_spline"])
+DYNAMIC_FIGURES = ("teeth_in_contact", "meshing_depth", "min_clearance", "tip_clearance_minor",
+                   "root_clearance_major", "max_meshing_out_gap", "circular_spline_root_radius")
+
+
+def _dynamic_spline(design):
+    """The pancake drive's dynamic spline (:mod:`.pancake`): the engine on the design
+    seen with Z_D = Z_F, checked like the circular spline."""
+    result = _run_section(pancake.view(design))
+    _check_given(result)
+    return result
 
 
 #: the figures of the omega* band that the verdict and the optimiser take the worst of

@@ -58,6 +58,11 @@ def write_envelope_outputs(result, out_dir, limits=None):
     write_points(paths["profile.csv"], result.profile)
     write_points(paths["flexspline_tooth.csv"], result.outline)  # the swept outline, tooth frame
     write_json(paths["report.json"], result.report(limits))
+    if result.dynamic is not None:  # a pancake drive: the dynamic spline's tooth space beside the fixed one's
+        for name, points in (("dynamic_profile.csv", result.dynamic.profile),
+                             ("dynamic_envelope.csv", result.dynamic.envelope_points())):
+            paths[name] = os.path.join(out_dir, name)
+            write_points(paths[name], points)
     rows = result.figures.get("sections")
     if rows:
         paths["flexspline_sections.csv"] = write_sections(os.path.join(out_dir, "flexspline_sections.csv"),

@@ -311,3 +311,30 @@ def test_generated_sketch_is_marked_and_edits_are_reported(drive):
     drive.touch()
     drive.Document.recompute()
     assert drive.Status == "ok"  # nothing edited since
+
+
+def test_a_pancake_drive_builds_its_dynamic_spline_beside_the_fixed_one(doc):
+    """Drive pancake: a dynamic spline of Z_F teeth from its own envelope, one valid solid
+    from z = b to 2 b, the flexspline as wide as both; the teeth of neither spline meet
+    the flexspline's (CheckInterference covers both); back to standard, it is gone."""
+    from freecad_harmonic.cad import make_harmonic_drive
+
+    drive = make_harmonic_drive(doc, Drive="pancake", Module=0.5, ZFlex=100, ZCircular=102, ShowFlexspline=True,
+                                CheckInterference=True)
+    doc.recompute()
+    assert drive.Status.startswith("ok"), drive.Status
+    ds, fs = doc.getObject(drive.DynamicSplineBody), doc.getObject(drive.FlexsplineBody)
+    b = drive.Shape.BoundBox.ZLength
+    assert ds.Shape.isValid() and len(ds.Shape.Solids) == 1
+    assert (ds.Shape.BoundBox.ZMin, ds.Shape.BoundBox.ZMax) == pytest.approx((b, 2 * b), abs=1e-9)
+    assert fs.Shape.BoundBox.ZLength == pytest.approx(2 * b, abs=1e-9)
+    assert drive.InterferenceAt.startswith("none of both splines"), drive.InterferenceAt
+    # its tips (the ends of its tip arcs are vertices): the dynamic profile's smallest radius, not the fixed one's
+    result = drive.Proxy.result(drive)
+    tip = np.hypot(*np.asarray(result.dynamic.profile).T).min()
+    assert min(math.hypot(v.X, v.Y) for v in ds.Shape.Vertexes) == pytest.approx(tip, abs=1e-6)
+    assert abs(tip - np.hypot(*np.asarray(result.profile).T).min()) > 1e-3
+    name = ds.Name
+    drive.Drive = "standard"
+    doc.recompute()
+    assert drive.DynamicSplineBody == "" and doc.getObject(name) is None

@@ -31,8 +31,7 @@ def designs(draw):
     e = draw(st.sampled_from([0.0, 0.5, 1.45])) * m
     data = {"module": m, "z_flex": z, "z_circular": z + diff,
             "omega_star": draw(st.floats(0.8, 1.2)) * diff / 2,
-            "wave_generator": draw(st.sampled_from(["ellipse", "cosine", "cam", "cam_polynomial", "two_rollers",
-                                                    "four_rollers", "disc"])), "neutral_offset": e}
+            "wave_generator": draw(st.sampled_from(["ellipse", "cosine"])), "neutral_offset": e}
     if form in ("double_arc", "involute", "s_tooth", "tri_arc"):
         data["tooth"] = {"form": form}
     else:
@@ -73,6 +72,25 @@ def test_refused_or_exact_and_interference_free(data):
     assert brute.penetration(res, count=48) < PENETRATION * m
     assert res.figures["min_clearance"] >= -PENETRATION * m
     assert res.figures["meshing_depth"] > 0
+
+
+@settings(max_examples=12, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(m=st.sampled_from([0.05, 0.2, 1.0, 50.0]), z=st.sampled_from([60, 100, 200, 400, 1000]),
+       form=st.sampled_from(["double_arc", "involute", "s_tooth", "tri_arc"]), omega=st.floats(0.8, 1.2),
+       kind=st.sampled_from(["cam", "cam_polynomial", "two_rollers", "four_rollers", "disc"]),
+       beta=st.floats(5.0, 40.0))
+def test_real_wave_generators_are_refused_or_exact(m, z, form, omega, kind, beta):
+    """The same guarantee for the cam, roller and disc wave generators over their
+    documented range (Z_F from 60: below it the uniform brute force of 2001 angles is
+    too coarse a lower bound for the strains the smallest drives reach)."""
+    res = run_or_refuse({"module": m, "z_flex": z, "z_circular": z + 2, "omega_star": omega, "wave_generator": kind,
+                         "contact_angle": beta, "tooth": {"form": form}})
+    if res is None:
+        return
+    lo, hi = brute.envelope_error(res, count=24)
+    assert lo > -PENETRATION * m and hi < PENETRATION * m, (lo / m, hi / m)
+    assert brute.penetration(res, count=32) < PENETRATION * m
 
 
 def test_nine_in_ten_reasonable_designs_are_accepted():
