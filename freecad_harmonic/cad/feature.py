@@ -328,8 +328,17 @@ class HarmonicDrive:
         data["tooth"] = tooth
         return data
 
-    def _bodies(self, obj, result):
+    @staticmethod
+    def body_design(obj, result):
+        """The design the bodies are built with: the engine result's, with the drive's
+        own BearingThickness (the engine result of a wave generator that is not a cam
+        is cached without it: its bearing moves no tooth)."""
         d = result.design
+        t_b = value(obj, "BearingThickness")
+        return d if d.bearing_thickness == t_b else d.replace(bearing_thickness=t_b)
+
+    def _bodies(self, obj, result):
+        d = self.body_design(obj, result)
         wg = wave_generator(d)
         width = built_width(obj, d) * (2 if d.drive == "pancake" else 1)  # a pancake's ring spans both splines
         progress = self.progress(obj, d)
@@ -495,7 +504,7 @@ class HarmonicDrive:
             outer = rims.check_outer(d, result.figures["circular_spline_root_radius"], value(obj, "OuterDiameter"))
             bodydims.check(d, **body_dimensions(obj)._asdict())
             if d.wave_generator not in ROLLING:
-                bodies.bearing_thickness(d)
+                bodies.bearing_thickness(self.body_design(obj, result))
         except DesignError as exc:
             obj.Status = f"error: {exc}"
             raise RuntimeError(f"{obj.Label}: {exc}") from None
