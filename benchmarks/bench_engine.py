@@ -61,6 +61,7 @@ def wave_generators(repeat=7):
 
         def build():
             kinematics._curve_quarter.cache_clear()
+            kinematics._curve.cache_clear()
             return wave_generator(d)
         wg = build()
         totals = [run_design(d).timings["total"] for _ in range(3)]

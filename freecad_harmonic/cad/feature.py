@@ -20,7 +20,8 @@ import Part
 
 from ..core import Design, DesignError, bodydims, load, pancake, ratings, rims, run_design
 from ..core.design import PARAMS, face_width
-from ..core.kinematics import ROLLING, wave_generator
+from ..core.kinematics import CAMS, ROLLING, wave_generator
+from ..core.thinring import ANGLED
 from ..core.teeth import FORMS
 from . import bodies, flexbody, hooks, interference, shapes
 
@@ -457,16 +458,17 @@ class HarmonicDrive:
                 for a in angles_deg]
 
     def _check_interference(self, obj):
-        found = [("", f) for f in self.interference(obj)]
-        if self.result(obj).design.drive == "pancake":
-            found += [("dynamic spline: ", f) for f in self.dynamic_interference(obj, [f.angle_deg for _, f in found])]
+        d = self.result(obj).design
+        fixed = self.interference(obj)
+        angles = [f.angle_deg for f in fixed]
+        found = [("", f) for f in fixed]
+        if d.drive == "pancake":
+            found += [("dynamic spline: ", f) for f in self.dynamic_interference(obj, angles)]
         which, worst = max(found, key=lambda item: item[1].volume)
         obj.InterferenceVolume = worst.volume
-        d = self.result(obj).design
-        angles = ", ".join(f"{f.angle_deg:g}" for name, f in found if not name)
         if worst.volume < interference.tolerance(d):
-            both = " of both splines" if len(found) > len(angles.split(", ")) else ""
-            obj.InterferenceAt = f"none{both} (at {angles} deg)"
+            both = " of both splines" if d.drive == "pancake" else ""
+            obj.InterferenceAt = f"none{both} (at " + ", ".join(f"{a:g}" for a in angles) + " deg)"
         else:
             x, y, z = worst.where
             frame = "its own frame" if which else "drive frame"
@@ -480,9 +482,9 @@ class HarmonicDrive:
         if data.get("body_type", "ring") == "ring":  # the ring's mesh is the same along its width
             for name in RING_INDEPENDENT:
                 keyed.pop(name, None)
-        if not str(data.get("wave_generator")).startswith("cam"):  # the bearing moves the neutral curve of a cam only
+        if data.get("wave_generator") not in CAMS:  # the bearing moves the neutral curve of a cam only
             keyed.pop("bearing_thickness", None)
-        if data.get("wave_generator") not in ("four_rollers", "disc"):
+        if data.get("wave_generator") not in ANGLED:
             keyed.pop("contact_angle", None)
         key = json.dumps(keyed, sort_keys=True) + _file_stamp(data)
         cache = getattr(self, "_cache", None)

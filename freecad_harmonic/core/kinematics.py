@@ -140,10 +140,13 @@ def ellipse_b(a, perimeter):
                   rtol=4 * np.finfo(float).eps)
 
 
+#: the wave generators that are a cam under a flexible bearing
+CAMS = ("cam", "cam_polynomial")
 #: Gauss-Legendre rule of the arc-length quadrature, per table interval
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 #: table intervals over a quarter of the curve
 QUARTER_INTERVALS = 512
+_NODES = np.linspace(0.0, np.pi / 2, QUARTER_INTERVALS + 1)
 
 
 class Curve(WaveGenerator):
@@ -165,9 +168,8 @@ class Curve(WaveGenerator):
 
         super().__init__(r_m, w0, z_flex, z_circular)
         self.quarter = quarter
-        self._nodes = np.linspace(0.0, np.pi / 2, QUARTER_INTERVALS + 1)
-        self._s = np.concatenate([[0.0], np.cumsum(_interval_lengths(quarter, self._nodes[:-1], self._nodes[1:]))])
-        self._guess = CubicHermiteSpline(self._s, self._nodes, 1.0 / quarter(self._nodes)[2])
+        self._s = np.concatenate([[0.0], np.cumsum(_table_lengths(quarter))])
+        self._guess = CubicHermiteSpline(self._s, _NODES, 1.0 / quarter(_NODES)[2])
         self.perimeter = 4 * self._s[-1]
         x, y = quarter(np.array([np.pi / 2]))[:2]
         self.minor = float(np.hypot(x[0], y[0]))
@@ -175,8 +177,8 @@ class Curve(WaveGenerator):
     def _param(self, s):
         """u at arc length s (0 <= s <= quarter length)."""
         u = np.clip(self._guess(s), 0.0, np.pi / 2)
-        k = np.clip(np.searchsorted(self._nodes, u) - 1, 0, QUARTER_INTERVALS - 1)
-        here = self._s[k] + _interval_lengths(self.quarter, self._nodes[k], u)
+        k = np.clip(np.searchsorted(_NODES, u) - 1, 0, QUARTER_INTERVALS - 1)
+        here = self._s[k] + _interval_lengths(self.quarter, _NODES[k], u)
         return np.clip(u - (here - s) / self.quarter(u)[2], 0.0, np.pi / 2)
 
     def neutral(self, phi):
@@ -188,6 +190,11 @@ class Curve(WaveGenerator):
         x, y, _, normal, _ = self.quarter(u)
         phi1 = np.arctan2(y, x)
         return np.hypot(x, y), sign * phi1 + turns * np.pi, sign * (normal - phi1)
+
+
+def _table_lengths(quarter):
+    """The arc length of each of the quarter curve's QUARTER_INTERVALS table intervals."""
+    return _interval_lengths(quarter, _NODES[:-1], _NODES[1:])
 
 
 def _interval_lengths(quarter, lo, hi):
@@ -253,9 +260,7 @@ def _solve(make, lo, hi, perimeter, kind):
     from scipy.optimize import brentq
 
     def excess(x):
-        q = make(x)
-        nodes = np.linspace(0.0, np.pi / 2, QUARTER_INTERVALS + 1)
-        return 4 * np.sum(_interval_lengths(q, nodes[:-1], nodes[1:])) - perimeter
+        return 4 * np.sum(_table_lengths(make(x))) - perimeter
 
     with np.errstate(invalid="ignore", divide="ignore"):
         ends = excess(lo), excess(hi)
@@ -270,16 +275,13 @@ def _curve_quarter(kind, r_m, w0, d, beta):
     """The quarter function of a real wave generator (see the module doc)."""
     a = r_m + w0
     perimeter = 2 * np.pi * r_m
+    if kind in CAMS and not 0 < d < r_m - w0:
+        raise DesignError("bearing_thickness", f"the cam would lie {d:.4g} mm inside the neutral layer: "
+                          f"allowed t_b + (bore to neutral layer) < r_m - w0 = {r_m - w0:.4g} mm")
     if kind == "cam":
-        if not d < r_m - w0:
-            raise DesignError("bearing_thickness", f"the cam would lie {d:.4g} mm inside the neutral layer: "
-                              f"allowed t_b + (bore to neutral layer) < r_m - w0 = {r_m - w0:.4g} mm")
         return offset_ellipse(a - d, ellipse_b(a - d, perimeter - 2 * np.pi * d), d)
     if kind == "cam_polynomial":
         a_c = a - d
-        if not 0 < d < r_m - w0:
-            raise DesignError("bearing_thickness", f"the cam would lie {d:.4g} mm inside the neutral layer: "
-                              f"allowed t_b + (bore to neutral layer) < r_m - w0 = {r_m - w0:.4g} mm")
         b_c = _solve(lambda b: offset_polar(polynomial_cam(a_c, b), d), 1e-3 * a_c, a_c, perimeter, kind)
         return offset_polar(polynomial_cam(a_c, b_c), d)
     deepest = 1.0 - np.min(thinring.shape(kind, beta, _CHECK)[0])  # the radius stays positive below a / deepest
@@ -291,7 +293,7 @@ def _curve_quarter(kind, r_m, w0, d, beta):
 def _check_curve(kind, quarter, a):
     """DesignError unless the curve is convex and widest on the major axis."""
     x, y, _, _, rate = quarter(_CHECK)
-    key = "contact_angle" if kind in ("four_rollers", "disc") else "omega_star"
+    key = "contact_angle" if kind in thinring.ANGLED else "omega_star"
     if np.min(rate) <= 0:
         raise DesignError(key, f"the {kind} wave generator's neutral curve is not convex at this {key}: "
                           "lower omega* (or, for four rollers or a disc, the contact angle)")
@@ -308,11 +310,18 @@ def wave_generator(design):
         return Ellipse(*args, b=design.b)
     if kind == "cosine":
         return Cosine(*args)
-    d = design.bearing - design.bore_offset if kind.startswith("cam") else 0.0
-    beta = np.radians(design.contact_angle) if kind in ("four_rollers", "disc") else 0.0
-    quarter = _curve_quarter(kind, design.r_m, design.w0, d, beta)
-    _check_curve(kind, quarter, design.a)
-    return Curve(*args, quarter=quarter)
+    d = design.bearing - design.bore_offset if kind in CAMS else 0.0
+    beta = np.radians(design.contact_angle) if kind in thinring.ANGLED else 0.0
+    return _curve(kind, *args, d, beta)
+
+
+@functools.lru_cache(maxsize=256)
+def _curve(kind, r_m, w0, z_flex, z_circular, d, beta):
+    """The checked :class:`Curve` of a real wave generator, built once for the design's
+    validation, its b and the engine (its poses are pure)."""
+    quarter = _curve_quarter(kind, r_m, w0, d, beta)
+    _check_curve(kind, quarter, r_m + w0)
+    return Curve(r_m, w0, z_flex, z_circular, quarter=quarter)
 
 
 #: roller radius of a roller wave generator, at most ROLLER r_m (and within the bore's

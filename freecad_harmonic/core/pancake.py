@@ -54,10 +54,6 @@ class DynamicView:
     def replace(self, **changes):
         return DynamicView(self._design.replace(**changes))
 
-    def derived(self):
-        return dict(self._design.derived(), r_G=self.r_g, pitch_angle_deg=math.degrees(self.pitch_angle),
-                    ratio=None, z_dynamic=self.z_circular)
-
 
 def view(design):
     """The design as the engine sees its dynamic spline (:class:`DynamicView`)."""

@@ -38,6 +38,8 @@ import numpy as np
 
 #: the wave generators shaped by this module
 KINDS = ("two_rollers", "four_rollers", "disc")
+#: those of them placed by a contact angle beta
+ANGLED = ("four_rollers", "disc")
 
 
 def _fold(x):
