@@ -1,18 +1,45 @@
 #!/usr/bin/env bash
 # The whole test suite: the core and FreeCAD 0.20 tests on the host's Debian
-# /usr/bin/python3, then the same suite on FreeCAD 1.0 in the Debian 13 chroot
+# /usr/bin/python3 and the same suite on FreeCAD 1.0 in the Debian 13 chroot
 # (skipped with a message when the chroot has not been built: .ci/trixie-chroot.sh).
-set -euo pipefail
+# The two runs go side by side (one per core of a 2-core machine: about half the time
+# of one after the other); the chroot's output is shown when both have ended. Each
+# prints its slowest tests and its time; the exit status fails when either failed.
+set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=${FH_TRIXIE_ROOT:-/var/cache/freecad-harmonic/trixie}
-echo "== host: Debian 12, FreeCAD 0.20 =="
-/usr/bin/python3 -m pytest -q -rs -p no:cacheprovider tests
+[ $# -gt 0 ] || set -- tests  # or the tests named: bash tests/run_all.sh tests/core/test_arcs.py
+PYTEST=(-m pytest -q -rs -p no:cacheprovider --durations=15 "$@")
+start=$(date +%s)
+minutes() { awk -v s="$1" 'BEGIN { printf "%.1f min", s / 60 }'; }
+
+chroot_rc=skipped
 if [ -f "$ROOT/.freecad-harmonic-ready" ]; then
-  echo "== chroot: Debian 13, FreeCAD 1.0 =="
   mountpoint -q "$ROOT/proc" || mount -t proc proc "$ROOT/proc"
   rm -rf "$ROOT/work/freecad-harmonic"; mkdir -p "$ROOT/work"
   cp -a . "$ROOT/work/freecad-harmonic"
-  chroot "$ROOT" /bin/sh -c 'cd /work/freecad-harmonic && python3 -m pytest -q -rs -p no:cacheprovider tests'
+  log=$(mktemp)
+  args=$(printf ' %q' "${PYTEST[@]}")
+  ( chroot "$ROOT" /bin/sh -c "cd /work/freecad-harmonic && python3$args" >"$log" 2>&1
+    echo $? >"$log.rc"; echo $(( $(date +%s) - start )) >"$log.time" ) &
+  chroot_pid=$!
+fi
+
+echo "== host: Debian 12, FreeCAD 0.20 =="
+/usr/bin/python3 "${PYTEST[@]}"
+host_rc=$?
+host_time=$(( $(date +%s) - start ))
+echo "== host: exit $host_rc after $(minutes $host_time) =="
+
+if [ -n "${chroot_pid:-}" ]; then
+  wait "$chroot_pid"
+  echo "== chroot: Debian 13, FreeCAD 1.0 (run beside the host's) =="
+  cat "$log"
+  chroot_rc=$(cat "$log.rc")
+  echo "== chroot: exit $chroot_rc after $(minutes "$(cat "$log.time")") =="
+  rm -f "$log" "$log.rc" "$log.time"
 else
   echo "FreeCAD 1.0 chroot missing at $ROOT: run bash .ci/trixie-chroot.sh (as root) to add that run"
 fi
+echo "== whole suite: $(minutes $(( $(date +%s) - start ))) =="
+[ "$host_rc" = 0 ] && { [ "$chroot_rc" = 0 ] || [ "$chroot_rc" = skipped ]; }
