@@ -5,7 +5,7 @@ Layers: :mod:`freecad_harmonic.core` (numpy/scipy, no FreeCAD),
 (FreeCAD shapes and the feature, headless), and the GUI layer (loaded only with
 the GUI).
 """
-__version__ = "0.4.0"
+from .core.version import VERSION as __version__  # noqa: E402,F401
 
 #: functions called with every new Harmonic Drive object; the GUI start-up
 #: (InitGui.py) registers the view provider here, so that the CAD layer never

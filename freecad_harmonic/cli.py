@@ -377,7 +377,8 @@ def cmd_build(args):
     data, cad = design_from_args(args, headless.CAD_KEYS)
     headless.build(data, cad, args.out, inputs=_inputs(args, data), stl=args.stl, flexspline=args.flexspline,
                    dxf_polyline=args.dxf_polyline, check_interference=args.check_interference,
-                   wave_generator_body=args.wave_generator_body, make_assembly=args.assembly)
+                   wave_generator_body=args.wave_generator_body, make_assembly=args.assembly,
+                   drawings=args.drawings, edm_tolerance=args.edm_tolerance)
     return 0
 
 
@@ -559,6 +560,11 @@ def parser():
     build.add_argument("--wave-generator-body", action="store_true", help="also build the wave-generator body")
     build.add_argument("--dxf-polyline", action="store_true",
                        help="also write bore_polyline.dxf (R12, one POLYLINE) for programs without SPLINE")
+    build.add_argument("--edm-tolerance", type=float, default=0.0, metavar="MM",
+                       help="largest distance of bore_edm.dxf's arcs from the exact bore (mm; default 0: m / 200)")
+    build.add_argument("--drawings", action="store_true",
+                       help="also add TechDraw pages of the circular spline and the flexspline to drive.FCStd "
+                            "(views, tooth detail, gear data table)")
     build.add_argument("--check-interference", action="store_true",
                        help="intersect the flexspline teeth with the circular-spline solid at three angles")
     build.add_argument("--assembly", action="store_true",

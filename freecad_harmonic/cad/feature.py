@@ -43,6 +43,8 @@ OUTPUTS = [
      "true smallest clearance between the final curves and the flexspline tooth at any wave-generator angle"),
     ("MeshingOutGap", "App::PropertyLength", "max_meshing_out_gap", "largest gap during meshing-out"),
     ("FitDeviation", "App::PropertyLength", "fit_max_deviation", "largest deviation of the fitted flank"),
+    ("ProfileToleranceApplied", "App::PropertyLength", ("workshop", "profile_tolerance"),
+     "profile tolerance of the teeth the workshop figures hold (ProfileTolerance, or ISO 1328-1 at AccuracyGrade)"),
 ]
 #: the pins dimensions (core.pins): property, type, (part, key), doc; 0 where no pin fits
 PIN_OUTPUTS = [
@@ -66,7 +68,8 @@ PIN_OUTPUTS = [
 
 
 def _pin_figure(pins, path):
-    """The pins figure at ``path`` (keys into core.pins.figures), 0 where there is none."""
+    """The figure at ``path`` (keys into a figures dict, e.g. core.pins.figures), 0
+    where there is none."""
     value = pins
     for key in path:
         value = value.get(key) if isinstance(value, dict) else None
@@ -273,8 +276,9 @@ class HarmonicDrive:
         self._show_form_properties(obj)
 
     def _show_form_properties(self, obj):
+        have = set(obj.PropertiesList)  # a file being restored has not all of them yet
         for name, _, _, path in design_properties():
-            if path[0] == "tooth":
+            if path[0] == "tooth" and name in have:
                 obj.setEditorMode(name, 0 if path[1] == obj.ToothForm else 2)
         for name in ("CustomPoints", "CustomSketch", "CustomPointList", "CustomMirror"):
             if name in obj.PropertiesList:
@@ -348,16 +352,7 @@ class HarmonicDrive:
             dims = body_dimensions(obj)
             key = (id(result), progress, obj.FlexsplineDeformed, width, dims, own)
             if getattr(self, "_fs_key", None) != key:
-                if d.body_type == "ring":
-                    shape = bodies.flexspline(d, wg, self.tooth_curve(result), width, progress,
-                                              obj.FlexsplineDeformed)
-                    obj.FlexsplineVolume = shapes.prism_volume(shape, width)
-                else:
-                    dims = flexbody.dimensions(d, **dims._asdict())
-                    shape = flexbody.flexspline_body(d, result, result.figures.get("sections"),
-                                                     lambda o: self.curve_of(result, o), progress,
-                                                     obj.FlexsplineDeformed, dims)
-                    obj.FlexsplineVolume = shape.Volume
+                shape, obj.FlexsplineVolume = self.flexspline_shape(obj, result, progress, obj.FlexsplineDeformed)
                 if own:  # take the flexspline's own turn out: an assembly joint gives it back
                     turn = output_turn(d, value(obj, "WaveGeneratorAngle"))
                     m = App.Matrix()
@@ -374,6 +369,19 @@ class HarmonicDrive:
         for child in (body(obj, "FlexsplineBody"), body(obj, "WaveGeneratorBody")):
             if child is not None and child.Placement != obj.Placement:  # an unchanged body stays untouched
                 child.Placement = obj.Placement
+
+    def flexspline_shape(self, obj, result, progress=0.0, deformed=False):
+        """The flexspline body (ring, cup or hat) and its volume (mm^3) at wave-generator
+        progress s (rad), deformed or round as made (the defaults: the part a drawing shows)."""
+        d = self.body_design(obj, result)
+        width = built_width(obj, d) * (2 if d.drive == "pancake" else 1)
+        if d.body_type == "ring":
+            shape = bodies.flexspline(d, wave_generator(d), self.tooth_curve(result), width, progress, deformed)
+            return shape, shapes.prism_volume(shape, width)
+        dims = flexbody.dimensions(d, **body_dimensions(obj)._asdict())
+        shape = flexbody.flexspline_body(d, result, result.figures.get("sections"),
+                                         lambda o: self.curve_of(result, o), progress, deformed, dims)
+        return shape, shape.Volume
 
     def _dynamic_spline(self, obj, result, outer):
         """A pancake drive's dynamic spline (core.pancake): Z_F teeth cut by its own
@@ -526,7 +534,7 @@ class HarmonicDrive:
             self._check_interference(obj)
         f = result.figures
         for name, _, key, _ in OUTPUTS:
-            setattr(obj, name, float(f[key]))
+            setattr(obj, name, _pin_figure(f, key if isinstance(key, tuple) else (key,)))
         pin = f["workshop"].get("pins")
         for name, _, path, _ in PIN_OUTPUTS:
             setattr(obj, name, _pin_figure(pin, path))

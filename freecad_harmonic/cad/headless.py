@@ -3,8 +3,8 @@
 Writes DIR/drive.FCStd, DIR/circular_spline.step, DIR/flexspline.step and
 DIR/wave_generator.step when asked (and .stl of each with --stl; a pancake drive also
 DIR/dynamic_spline.step), the bore as
-bore.dxf (SPLINE and ARC entities), bore.svg, bore.csv (and bore_polyline.dxf with
---dxf-polyline), plus the engine's outputs and pictures (envelope.csv, profile.csv,
+bore.dxf (SPLINE and ARC entities), bore_edm.dxf (ARC and LINE entities within
+--edm-tolerance), bore.svg, bore.csv (and bore_polyline.dxf with --dxf-polyline), plus the engine's outputs and pictures (envelope.csv, profile.csv,
 report.json, envelope.png, fit_deviation.png, and sections.png for a cup or hat with
 sections). The design JSON is the
 one ``envelope`` reads, plus the CAD-only keys ``face_width`` and
@@ -22,18 +22,21 @@ CAD_KEYS = ("outer_diameter",) + tuple(bodydims.PROPORTIONS)
 
 
 def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wave_generator_body=False,
-          dxf_polyline=False, check_interference=False, make_assembly=False):
+          dxf_polyline=False, check_interference=False, make_assembly=False, drawings=False, edm_tolerance=0.0):
     """Build the drive of a design dict (the JSON contract) and write its files into
     ``out`` (atomically: a failed build leaves an existing folder as it was).
     ``cad`` holds the CAD-only keys (CAD_KEYS); ``inputs``: the files read (never
-    replaced, see report.outputs). Returns the paths written."""
-    from ..core import Design
+    replaced, see report.outputs). ``drawings``: the TechDraw pages of the circular
+    spline and the flexspline in drive.FCStd (cad.drawings); ``edm_tolerance``: of
+    bore_edm.dxf's arcs (mm, 0: m / 200). Returns the paths written."""
+    from ..core import Design, arcs
     from ..report import files, outputs, profile_export
 
     cad = cad or {}
     design = Design.from_dict(data)  # bad input fails here, before FreeCAD starts
     bodydims.check(design, **{k: v for k, v in cad.items() if k in bodydims.PROPORTIONS})
     bodydims.check_given({k: v for k, v in cad.items() if k not in bodydims.PROPORTIONS})
+    arcs.check_tolerance(edm_tolerance, design.module)
     outer = cad.get("outer_diameter") or 0.0
     if outer and outer <= 2 * design.r_g:
         raise DesignError("outer_diameter", f"{outer:g} mm: allowed above the circular spline's pitch diameter "
@@ -68,6 +71,12 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
                 parts.append((name, doc.getObject(getattr(obj, prop)) if getattr(obj, prop) else None))
         for name, body in parts:  # the wave generator is a cam and its bearing, or rollers
             check_solid(name, body, None if name == "wave_generator" else 1)
+        if drawings:
+            from . import drawings as pages
+            for page in pages.make_drawings(obj):
+                problem = pages.page_problem(page)
+                if problem:
+                    raise DesignError("drawings", f"{page.Label}: {problem}; nothing was written")
         interrupts.check()
         with staging as tmp:
             fcstd = os.path.join(tmp, "drive.FCStd")
@@ -86,7 +95,8 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
             plots.envelope_figures(result, tmp)
             written += [os.path.join(tmp, n) for n in ("envelope.png", "fit_deviation.png", "sections.png")
                         if os.path.exists(os.path.join(tmp, n))]
-            written += list(profile_export.export(result, tmp, obj.Shape.BoundBox.XMax, dxf_polyline).values())
+            written += list(profile_export.export(result, tmp, obj.Shape.BoundBox.XMax, dxf_polyline,
+                                                        edm_tolerance).values())
             if asm is not None:
                 written.append(assembly.export_step(asm, os.path.join(tmp, "assembly.step")))
         print(f"circular spline: {len(obj.Shape.Faces)} faces, volume {obj.CircularSplineVolume:.3f} mm^3, "

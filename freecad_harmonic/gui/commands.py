@@ -163,6 +163,27 @@ class MakeAssembly(_Command):
         App.ActiveDocument.commitTransaction()
 
 
+class MakeDrawings(_Command):
+    icon = "HarmonicDriveDrawing.svg"
+    menu = "Drawings"
+    tip = ("TechDraw pages of the circular spline and the flexspline as made: axial view, tooth profile, "
+           "gear data table (module, tooth counts, tooth form, pins dimension, profile tolerance); "
+           "made again when they exist")
+
+    def Activated(self):
+        from PySide import QtCore, QtGui
+        QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
+        try:
+            App.ActiveDocument.openTransaction("Harmonic drive drawings")
+            Gui.doCommand(_drive_line())
+            Gui.doCommand("import freecad_harmonic.cad.drawings as hd_drawings")
+            Gui.doCommand("hd_pages = hd_drawings.make_drawings(drive)")
+            App.ActiveDocument.commitTransaction()
+            Gui.doCommand("hd_pages[0].ViewObject.doubleClicked()")
+        finally:
+            QtGui.QApplication.restoreOverrideCursor()
+
+
 class ExportDrive(_Command):
     icon = "HarmonicDriveExport.svg"
     menu = "Export"
@@ -187,6 +208,7 @@ COMMANDS = {
     "HarmonicDrive_Stress": FlexsplineStress,
     "HarmonicDrive_ToothLoads": ToothLoads,
     "HarmonicDrive_Assembly": MakeAssembly,
+    "HarmonicDrive_Drawings": MakeDrawings,
     "HarmonicDrive_Export": ExportDrive,
 }
 TOOLBAR = list(COMMANDS)

@@ -7,6 +7,10 @@ engine's polar angle), closed; the outer diameter is a circle.
   each tip arc an ARC, all on layer BORE; the outer circle a CIRCLE on layer OUTER.
   With ``polyline=True`` (CLI ``build --dxf-polyline``) also bore_polyline.dxf: the
   former R12 file, one closed POLYLINE of the bore within CHORD.
+- EDM DXF (bore_edm.dxf, R2010, millimetres): lines and arcs only, for wire EDM and
+  controllers without splines: each flank curve as a tangent-continuous arc chain
+  within a tolerance the user sets (``core.arcs``; default m / 200), the tip arcs of
+  neighbouring tooth spaces joined into one ARC, on layer BORE.
 - SVG: the same, in mm, y up (a transform flips SVG's y axis).
 - CSV: ``x,y`` of the closed bore polyline.
 """
@@ -79,6 +83,64 @@ def write_dxf(path, pieces, z_circular, outer_radius=None):
     doc.saveas(path)
 
 
+def _turned(point, c, s):
+    return float(point[0] * c + point[1] * s), float(-point[0] * s + point[1] * c)
+
+
+def edm_segments(pieces, tol):
+    """One tooth space as lines and arcs in polar order (``core.arcs``), the flank
+    chains within tol (mm) of their curves; the tip arcs are left out (write_edm_dxf
+    joins them across tooth spaces). Returns (segments, tip radius, first and last
+    polar angle of the flanks)."""
+    from ..core import arcs
+    from ..core.profile import Arc
+
+    segs = []
+    for piece in pieces[1:-1]:
+        if isinstance(piece, Arc):
+            raise ValueError("an arc inside a tooth space's flanks")
+        chain = arcs.arc_chain(piece.curve, tol)
+        segs += arcs.reversed_chain(chain) if piece.reverse else chain
+    return segs, pieces[0].radius, pieces[0].theta1, pieces[-1].theta0
+
+
+def write_edm_dxf(path, pieces, z_circular, tol, outer_radius=None):
+    """The bore as ARC and LINE entities within tol (mm) of the exact curves (see the
+    module); returns the number of entities on layer BORE."""
+    import ezdxf
+
+    from ..core import arcs
+
+    segs, r_tip, first, last = edm_segments(pieces, tol)
+    doc = ezdxf.new("R2010", units=ezdxf.units.MM)
+    doc.layers.add("BORE", color=7)
+    doc.layers.add("OUTER", color=3)
+    msp = doc.modelspace()
+    count = 0
+    period = 2 * math.pi / z_circular
+    for k in range(z_circular):
+        turn = period * k  # clockwise: theta + turn
+        c, s = math.cos(turn), math.sin(turn)
+        for seg in segs:
+            start, end = _turned(seg.start, c, s), _turned(seg.end, c, s)
+            if isinstance(seg, arcs.LineSeg):
+                msp.add_line(start, end, dxfattribs={"layer": "BORE"})
+            else:
+                centre = _turned(seg.centre, c, s)
+                a0 = math.degrees(math.atan2(start[1] - centre[1], start[0] - centre[0]))
+                a1 = math.degrees(math.atan2(end[1] - centre[1], end[0] - centre[0]))
+                msp.add_arc(centre, seg.radius, *((a0, a1) if seg.ccw else (a1, a0)), dxfattribs={"layer": "BORE"})
+        # the tip arc from this space's last flank point to the next space's first
+        # (polar angles clockwise from +Y: standard angle = 90 deg - theta)
+        msp.add_arc((0.0, 0.0), r_tip, 90.0 - math.degrees(first + turn + period),
+                    90.0 - math.degrees(last + turn), dxfattribs={"layer": "BORE"})
+        count += len(segs) + 1
+    if outer_radius:
+        msp.add_circle((0.0, 0.0), outer_radius, dxfattribs={"layer": "OUTER"})
+    doc.saveas(path)
+    return count
+
+
 def write_polyline_dxf(path, bore, outer_radius=None):
     """R12 ASCII: one closed POLYLINE of the bore, one CIRCLE (for programs without
     SPLINE support)."""
@@ -112,14 +174,19 @@ def write_csv(path, bore):
     np.savetxt(path, np.vstack([bore, bore[:1]]), delimiter=",", header="x,y", comments="", fmt="%.9f")
 
 
-def export(result, out_dir, outer_radius=None, polyline=False):
-    """bore.dxf, bore.svg and bore.csv of a result (and bore_polyline.dxf when asked);
-    returns the paths."""
+def export(result, out_dir, outer_radius=None, polyline=False, edm_tolerance=0.0):
+    """bore.dxf, bore_edm.dxf (arcs within ``edm_tolerance`` mm, 0: m / 200), bore.svg
+    and bore.csv of a result (and bore_polyline.dxf when asked); returns the paths."""
     import os
 
+    from ..core import arcs
+
+    tol = arcs.check_tolerance(edm_tolerance, result.design.module)
     bore = bore_points(result.profile, result.design.z_circular)
     paths = {ext: os.path.join(out_dir, f"bore.{ext}") for ext in ("dxf", "svg", "csv")}
     write_dxf(paths["dxf"], result.pieces, result.design.z_circular, outer_radius)
+    paths["edm_dxf"] = os.path.join(out_dir, "bore_edm.dxf")
+    write_edm_dxf(paths["edm_dxf"], result.pieces, result.design.z_circular, tol, outer_radius)
     if polyline:
         paths["polyline_dxf"] = os.path.join(out_dir, "bore_polyline.dxf")
         write_polyline_dxf(paths["polyline_dxf"], bore, outer_radius)

@@ -62,3 +62,78 @@ def test_polyline_dxf_svg_csv_hold_the_patterned_bore(tmp_path):
         c, s = math.cos(a), math.sin(a)
         dense.append(np.column_stack([prof[:-1, 0] * c + prof[:-1, 1] * s, -prof[:-1, 0] * s + prof[:-1, 1] * c]))
     assert abs(area(pts) / area(np.vstack(dense)) - 1) < 1e-6
+
+
+def _dxf_points(entity, sagitta):
+    """Points along an ARC or LINE entity (ezdxf's own geometry)."""
+    if entity.dxftype() == "LINE":
+        return np.array([tuple(entity.dxf.start)[:2], tuple(entity.dxf.end)[:2]])
+    return np.array([tuple(p)[:2] for p in entity.flattening(sagitta)])
+
+
+def _chains_close(entities, tol):
+    """Every end point of the bore's entities meets exactly one other end point."""
+    ends = []
+    for e in entities:
+        pts = (_dxf_points(e, 1.0) if e.dxftype() == "LINE" else
+               np.array([tuple(e.start_point)[:2], tuple(e.end_point)[:2]]))
+        ends += [pts[0], pts[-1]]
+    ends = np.array(ends)
+    from scipy.spatial import cKDTree
+    tree = cKDTree(ends)
+    counts = np.array([len(tree.query_ball_point(p, tol)) for p in ends])
+    return bool(np.all(counts == 2))
+
+
+def test_edm_dxf_is_arcs_within_the_tolerance_and_closed(tmp_path):
+    """bore_edm.dxf read back with ezdxf: only ARC and LINE entities on BORE; their ends
+    meet two by two (one closed bore); on tooth space 0 every point of the exact
+    profile lies within the tolerance of the arcs and every point of the arcs within
+    the tolerance of the profile (shapely distances, both ways); a looser tolerance
+    takes fewer arcs."""
+    import ezdxf
+    from shapely.geometry import LineString, MultiLineString, Point
+
+    from freecad_harmonic.core import profile
+
+    for design, tol in ((Design(), 1e-3), (Design(module=1.0, z_flex=100, z_circular=102), 2e-3)):
+        res = run_design(design)
+        paths = profile_export.export(res, str(tmp_path), outer_radius=design.r_g * 1.2, edm_tolerance=tol)
+        msp = ezdxf.readfile(paths["edm_dxf"]).modelspace()
+        bore = list(msp.query("*[layer=='BORE']"))
+        assert {e.dxftype() for e in bore} <= {"ARC", "LINE"}
+        assert len(bore) % design.z_circular == 0
+        assert _chains_close(bore, 1e-7)
+        # tooth space 0: the entities whose points all lie within half a pitch of +Y
+        # (its tip arcs reach into the next spaces: they are checked on the tip circle)
+        half = design.pitch_angle / 2
+        sag = tol / 100
+        own = []
+        for e in bore:
+            pts = _dxf_points(e, sag)
+            if np.all(np.abs(np.arctan2(pts[:, 0], pts[:, 1])) < half + 1e-9):
+                own.append(pts)
+        arcs_0 = MultiLineString([LineString(p) for p in own if len(p) > 1])
+        exact = profile.sample(res.pieces[1:-1], 256)  # the flanks, densely
+        worst_exact = max(arcs_0.distance(Point(p)) for p in exact[::3])
+        curve = LineString(exact)
+        worst_arcs = max(curve.distance(Point(q)) for p in own for q in p[::2])
+        assert worst_exact <= tol * 1.01 + sag and worst_arcs <= tol * 1.01 + sag, (worst_exact, worst_arcs, tol)
+        assert worst_exact > tol / 50  # the chain is no finer than it needs to be
+        tips = [e for e in bore if e.dxftype() == "ARC" and abs(e.dxf.radius - res.pieces[0].radius) < 1e-9
+                and np.hypot(*tuple(e.dxf.center)[:2]) < 1e-12]
+        assert len(tips) == design.z_circular
+        loose = profile_export.write_edm_dxf(str(tmp_path / "loose.dxf"), res.pieces, design.z_circular, 10 * tol)
+        assert loose < len(bore)
+
+
+def test_edm_tolerance_is_checked_against_the_module():
+    import pytest
+
+    from freecad_harmonic.core import arcs
+    from freecad_harmonic.core.errors import DesignError
+
+    assert arcs.check_tolerance(0.0, 0.2) == 0.2 / arcs.EDM_DIVISOR
+    for bad in (1e-9, 1.0, -0.001):
+        with pytest.raises(DesignError, match=r"edm_tolerance.*allowed 0 .* m <= edm_tolerance <="):
+            arcs.check_tolerance(bad, 0.2)

@@ -189,10 +189,30 @@ def main():
             trees[0].expandAll()
             trees[0].resize(420, 620)
             report["assembly_tree"] = grab(trees[0], "assembly_tree.png")
+        step("assembly")
+
+        # the drawings: the command on the assembly's drive, the first page shown and exported
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(drive2)
+        t = time.perf_counter()
+        Gui.runCommand("HarmonicDrive_Drawings")
+        report["drawings_s"] = time.perf_counter() - t
+        pages = __main__.hd_pages
+        import TechDrawGui
+        import freecad_harmonic.cad.drawings as hd_drawings
+        report["drawing_pages"] = [p.Name for p in pages]
+        report["drawing_problems"] = [hd_drawings.page_problem(p) for p in pages]
+        for _ in range(20):
+            QtGui.QApplication.processEvents()
+        report["drawing_svg"] = os.path.join(OUT, "drawing.svg")
+        TechDrawGui.exportPageAsSvg(pages[0], report["drawing_svg"])
+        report["drawing_window"] = grab(Gui.getMainWindow(), "drawing_window.png")
+        Gui.runCommand("HarmonicDrive_Drawings")  # again: the pages are made anew, not added
+        report["drawing_pages_again"] = sorted(p.Name for p in doc2.findObjects("TechDraw::DrawPage"))
         Gui.Selection.clearSelection()
         App.setActiveDocument(doc.Name)
         Gui.activeDocument().activeView()
-        step("assembly")
+        step("drawings")
 
         report["report_view_before_stress"] = report_view_text()
         # the stress command's run (coarse here to keep CI short; the command runs the default mesh)

@@ -63,7 +63,8 @@ def test_every_command_is_there_and_runs(session):
     assert set(session["commands"]) == {"HarmonicDrive_Create", "HarmonicDrive_Edit",
                                         "HarmonicDrive_EnvelopePlot", "HarmonicDrive_OmegaStudy",
                                         "HarmonicDrive_Animate", "HarmonicDrive_Export", "HarmonicDrive_Optimize",
-                                        "HarmonicDrive_Stress", "HarmonicDrive_Assembly", "HarmonicDrive_ToothLoads"}
+                                        "HarmonicDrive_Stress", "HarmonicDrive_Assembly", "HarmonicDrive_ToothLoads",
+                                        "HarmonicDrive_Drawings"}
     assert session["steps"][-1] == "tooth loads"
 
 
@@ -80,6 +81,17 @@ def test_assembly_command_turns_the_flexspline_at_the_ratio(session):
     assert session["assembly_out"] == pytest.approx(-60.0 * 2 / 80, abs=1e-9)
     assert session["assembly_type"] in ("Assembly::AssemblyObject", "App::Part")
     assert non_background(session["view_assembly"]) > 0.02
+
+
+def test_drawings_command_makes_the_pages_and_they_export(session):
+    """The Drawings command's two pages, every view with edges, TechDraw's own SVG
+    export of the first holding the gear data table; run again, the same two pages."""
+    assert session["drawing_pages"] == ["CircularSplineDrawing", "FlexsplineDrawing"]
+    assert session["drawing_problems"] == [None, None]
+    svg = open(session["drawing_svg"], encoding="utf-8").read()
+    assert "Module m" in svg and "0.5 mm" in svg and "Dimension between 2 pins" in svg
+    assert session["drawing_pages_again"] == ["CircularSplineDrawing", "FlexsplineDrawing"]
+    assert non_background(session["drawing_window"]) > 0.02
 
 
 def test_stress_command_shows_the_result_pipeline(session):

@@ -1,0 +1,345 @@
+"""TechDraw pages of the circular spline and the flexspline (FreeCAD 0.20 and 1.0).
+
+Each page (ISO 7200 A3 landscape template, its title block filled) holds:
+- the axial view of the part as built (polygonal hidden-line removal: exact HLR of
+  400 B-spline faces takes about 40 s) with its outer diameter dimensioned;
+- a detail of the toothed profile around the tooth on +Y, with exact HLR, at a scale
+  that shows three pitches;
+- the gear data table, a spreadsheet whose cells are expressions of the drive's
+  properties (module, tooth counts, omega*, the tooth form's parameters, the pins
+  dimension and gauge pin, the profile tolerance, the fit's deviation and clearance):
+  an edit of the drive updates the table and the views on the next recompute. The
+  tooth form's and the wave generator's names and the list of the form's parameters
+  are written when the page is made (``make_drawings`` again after a form change).
+
+The views show ``DrawingOutline`` children that rebuild from the drive: the part as
+made (the flexspline round, the wave generator out), its toothed end as one face
+(no sector seams), and the edges of that face near +Y for the detail. Scales are the preferred
+drawing scales (ISO 5455: 1, 2, 5 x 10^k and their reductions).
+"""
+import math
+
+import FreeCAD as App
+import TechDraw
+
+from ..core.version import VERSION
+from .feature import design_properties
+
+#: the template (in FreeCAD's Mod/TechDraw/Templates) and its sheet (mm)
+TEMPLATE = "A3_Landscape_ISO7200TD.svg"
+SHEET = (420.0, 297.0)
+#: boxes (centre x, centre y, width, height; mm on the sheet) of the views and the table
+FRONT_BOX = (100.0, 205.0, 130.0, 130.0)
+DETAIL_BOX = (300.0, 195.0, 110.0, 110.0)
+TABLE_AT = (92.0, 72.0)
+#: the table's column widths and row height (spreadsheet pixels: 96 per inch on the
+#: sheet) and its text height (mm)
+TABLE_COLUMNS = (250, 140)
+TABLE_ROW = 17
+TABLE_TEXT = 9.0
+#: the detail's caption text height (mm)
+CAPTION_TEXT = 5.0
+#: pitches across the detail view's circle
+DETAIL_PITCHES = 3.0
+
+
+def nice_scale(size, space):
+    """The largest preferred scale (1, 2, 5 x 10^k) at which ``size`` fits ``space``."""
+    if size <= 0:
+        return 1.0
+    best = 10.0 ** math.floor(math.log10(space / size)) / 10
+    for exponent in range(math.floor(math.log10(space / size)) - 1, math.floor(math.log10(space / size)) + 2):
+        for mantissa in (1.0, 2.0, 5.0):
+            scale = mantissa * 10.0 ** exponent
+            if size * scale <= space * (1 + 1e-12):
+                best = max(best, scale)
+    return best
+
+
+def scale_text(scale):
+    """'5:1' or '1:2'."""
+    return f"{scale:g}:1" if scale >= 1 else f"1:{1 / scale:g}"
+
+
+#: the parts a page can show
+PARTS = ("circular spline", "flexspline")
+
+
+def part_solid(drive, part):
+    """The part as made, in its own frame: the circular spline as built, the
+    flexspline round (the wave generator out)."""
+    if part == "circular spline":
+        shape = drive.Shape.copy()
+        shape.Placement = App.Placement()
+        return shape
+    shape, _ = drive.Proxy.flexspline_shape(drive, drive.Proxy.result(drive))
+    return shape
+
+
+def end_outline(solid):
+    """The toothed end of a solid as one planar face (its outer and inner wires): of
+    the planar end faces at the lower and the upper end, those with more edges (a
+    cup's or hat's tooth end), their sector seams (edges two of them share) left out."""
+    import Part
+
+    box = solid.BoundBox
+    best = []
+    for z in (box.ZMin, box.ZMax):
+        faces = [f for f in solid.Faces if isinstance(f.Surface, Part.Plane) and f.BoundBox.ZLength < 1e-9
+                 and abs(f.BoundBox.ZMin - z) < 1e-9]
+        count = {}
+        for face in faces:
+            for edge in face.Edges:
+                count[edge.hashCode()] = count.get(edge.hashCode(), 0) + 1
+        edges, seen = [], set()
+        for face in faces:
+            for edge in face.Edges:
+                key = edge.hashCode()
+                if count[key] == 1 and key not in seen:
+                    seen.add(key)
+                    edges.append(edge)
+        if len(edges) > len(best):
+            best = edges
+    wires = [Part.Wire(group) for group in Part.sortEdges(best)]
+    face = Part.makeFace(wires, "Part::FaceMakerBullseye")
+    face.translate(App.Vector(0, 0, -face.BoundBox.ZMin))
+    return face
+
+
+def detail_anchor(design, part):
+    """The detail's centre (mm; the tooth space or tooth on +Y) and radius (half of
+    DETAIL_PITCHES pitches)."""
+    radius = design.r_g if part == "circular spline" else design.r_f
+    return App.Vector(0.0, radius, 0.0), DETAIL_PITCHES * math.pi * design.module / 2
+
+
+def near(edges, centre, radius):
+    """The edges within ``radius`` of ``centre``."""
+    import Part
+
+    point = Part.Vertex(centre)
+    return [e for e in edges if e.BoundBox.isInside(centre) or e.distToShape(point)[0] <= radius]
+
+
+class DrawingOutline:
+    """Proxy of the outline a drawing view shows: the toothed end of a part as made
+    (one face), or with Base set, the edges of Base near the tooth on +Y (the detail).
+    Never rename: files store this class path."""
+
+    def __init__(self, obj, drive, part, base=None):
+        obj.addProperty("App::PropertyLink", "Drive", "Drawing", "the Harmonic Drive the part is built from")
+        obj.addProperty("App::PropertyEnumeration", "Part", "Drawing", "the part drawn")
+        obj.addProperty("App::PropertyLink", "Base", "Drawing", "the whole outline a detail is taken from")
+        obj.addProperty("App::PropertyLength", "Length", "Drawing", "the part's length along its axis")
+        obj.setEditorMode("Length", 1)
+        obj.Part = list(PARTS)
+        obj.Part = part
+        obj.Drive = drive
+        obj.Base = base
+        obj.Proxy = self
+
+    def execute(self, obj):
+        import Part
+
+        drive = obj.Drive
+        if drive is None or not hasattr(drive, "Proxy") or drive.Shape.isNull():
+            return
+        if obj.Base is None:
+            solid = part_solid(drive, obj.Part)
+            obj.Length = solid.BoundBox.ZLength
+            obj.Shape = end_outline(solid)
+            return
+        centre, radius = detail_anchor(drive.Proxy.result(drive).design, obj.Part)
+        obj.Shape = Part.Compound(near(obj.Base.Shape.Edges, centre, radius))
+
+    def dumps(self):
+        return {"schema": 1}
+
+    def loads(self, state):
+        return None
+
+    __getstate__ = dumps
+    __setstate__ = loads
+
+
+def _num(prop, digits, unit=None, suffix=None):
+    """A cell expression: the property rounded to ``digits`` decimals, followed by its
+    unit (a quantity's ``unit`` divides it first: 'mm', 'um', 'deg')."""
+    ref = f"{prop} / 1{unit}" if unit else prop
+    text = f"str(round({ref} * 1e{digits}) / 1e{digits})"
+    shown = suffix if suffix is not None else {"um": "µm", "deg": "°"}.get(unit, unit)
+    return f"={text} + << {shown}>>" if shown else f"={text}"
+
+
+#: a tooth parameter's unit (core.params) as the cell shows it: (divisor unit, suffix)
+PARAM_UNITS = {"mm": ("mm", "mm"), "deg": ("deg", "°"), "m": (None, "x module"), "1": (None, "")}
+
+
+def _form_rows(drive):
+    """(label, expression) of the tooth form's parameters (the form chosen now)."""
+
+    rows = []
+    for name, param, _, path in design_properties():
+        if path[0] == "tooth" and path[1] == drive.ToothForm:
+            unit, suffix = PARAM_UNITS.get(param.unit, (None, param.unit))
+            rows.append((f"  {param.key}", _num(f"{drive.Name}.{name}", 4, unit, suffix)))
+    return rows
+
+
+def gear_rows(drive, part, outline):
+    """The gear data table of ``part`` (PARTS; ``outline`` its DrawingOutline): (label, cell)."""
+    n = drive.Name
+    size = [("Outer diameter" if part == "circular spline" else "Tip diameter (as made)",
+             _num(f"{outline.Name}.Shape.BoundBox.XLength", 3, None, "mm")),
+            ("Length along the axis", _num(f"{outline.Name}.Length", 3, "mm"))]
+    form = drive.ToothForm
+    rows = [("Module m", _num(f"{n}.Module", 4, "mm"))]
+    if part == "circular spline":
+        rows += [("Teeth Z_R", f"={n}.ZCircular"), ("Mating flexspline teeth Z_F", f"={n}.ZFlex")] + size
+    else:
+        rows += [("Teeth Z_F", f"={n}.ZFlex"), ("Mating circular spline teeth Z_R", f"={n}.ZCircular")] + size
+    rows += [("Wave generator", f"'{drive.WaveGenerator}"), ("  omega*", _num(f"{n}.OmegaStar", 4)),
+             ("Flexspline tooth form", f"'{form}")]
+    rows += _form_rows(drive)
+    if part == "circular spline":
+        rows += [("Dimension between 2 pins", _num(f"{n}.GaugePinsCircularSpline", 4, "mm")),
+                 ("  pin diameter", _num(f"{n}.GaugePinDiameterCircularSpline", 3, "mm"))]
+    else:
+        rows += [("Dimension over 2 pins (as made)", _num(f"{n}.GaugePinsFlexspline", 4, "mm")),
+                 ("  pin diameter", _num(f"{n}.GaugePinDiameterFlexspline", 3, "mm"))]
+    rows += [("Profile tolerance", _num(f"{n}.ProfileToleranceApplied", 2, "um")),
+             ("  ISO 1328-1 grade (when 0 is given)", f"={n}.AccuracyGrade")]
+    if part == "circular spline":
+        rows += [("Profile", "'conjugate envelope of the flexspline tooth"),
+                 ("  fitted B-spline, largest deviation", _num(f"{n}.FitDeviation", 3, "um")),
+                 ("  smallest clearance, any wave-generator angle", _num(f"{n}.MinClearance", 3, "um"))]
+    else:
+        rows += [("Profile", f"'{form} tooth as designed")]
+    rows += [("Source", f"'freecad-harmonic {VERSION}")]
+    return rows
+
+
+def _sheet(doc, name, rows):
+    sheet = doc.addObject("Spreadsheet::Sheet", name)
+    for i, (label, cell) in enumerate(rows, start=1):
+        sheet.set(f"A{i}", f"'{label}" if not label.startswith("'") else label)
+        sheet.set(f"B{i}", cell)
+    sheet.setColumnWidth("A", TABLE_COLUMNS[0])
+    sheet.setColumnWidth("B", TABLE_COLUMNS[1])
+    for i in range(1, len(rows) + 1):
+        sheet.setRowHeight(str(i), TABLE_ROW)
+    return sheet
+
+
+def _template(doc, name, title, part_number, scale, note, number):
+    template = doc.addObject("TechDraw::DrawSVGTemplate", name)
+    template.Template = App.getResourceDir() + "Mod/TechDraw/Templates/" + TEMPLATE
+    texts = dict(template.EditableTexts)
+    values = {"DRAWING_TITLE": title, "PN": part_number, "FC-SC": scale_text(scale), "FC-SI": "A3",
+              "FC-SH": "1 / 1", "AUTHOR_NAME": "freecad-harmonic", "FreeCAD_DRAWING": note, "DN": number,
+              "FC-DATE": __import__("datetime").date.today().strftime("%d/%m/%Y")}
+    template.EditableTexts = {key: values.get(key, text) for key, text in texts.items()}
+    return template
+
+
+def _view(doc, page, name, source, direction, scale, at, coarse=True):
+    view = doc.addObject("TechDraw::DrawViewPart", name)
+    page.addView(view)
+    view.Source = [source]
+    view.Direction = direction
+    view.CoarseView = coarse
+    view.ScaleType = "Custom"
+    view.Scale = scale
+    view.X, view.Y = at
+    return view
+
+
+def _outline(doc, name, drive, part, base=None):
+    obj = doc.addObject("Part::FeaturePython", name)
+    DrawingOutline(obj, drive, part, base)
+    obj.Label = f"{drive.Label}_{name}"
+    obj.Visibility = False
+    obj.recompute()
+    return obj
+
+
+def make_page(drive, part):
+    """One page (see the module) for ``part`` (PARTS); returns the page."""
+    doc = drive.Document
+    d = drive.Proxy.result(drive).design
+    key = "CircularSpline" if part == "circular spline" else "Flexspline"
+    teeth = d.z_circular if part == "circular spline" else d.z_flex
+    outline = _outline(doc, f"{key}Outline", drive, part)
+    detail = _outline(doc, f"{key}ProfileOutline", drive, part, outline)
+    box = outline.Shape.BoundBox
+    scale = nice_scale(max(box.XLength, box.YLength), min(FRONT_BOX[2], FRONT_BOX[3]))
+    page = doc.addObject("TechDraw::DrawPage", f"{key}Drawing")
+    page.Label = f"{drive.Label} {part} drawing"
+    page.addProperty("App::PropertyString", "HarmonicDrive", "Drawing", "the Harmonic Drive this page draws")
+    page.HarmonicDrive = drive.Name
+    page.setEditorMode("HarmonicDrive", 1)
+    note = (f"{d.tooth['form']} tooth, {d.wave_generator} wave generator, ratio {d.ratio:g}; "
+            f"gear data in the table")
+    page.Template = _template(doc, f"{key}Template", f"{part.capitalize()}, Z = {teeth}, m = {d.module:g} mm",
+                              f"{'CS' if part == 'circular spline' else 'FS'}-{teeth}", scale, note, drive.Label)
+    front = _view(doc, page, f"{key}Front", outline, App.Vector(0, 0, 1), scale, FRONT_BOX[:2])
+    front.recompute()
+    TechDraw.makeExtentDim(front, [], 0)  # the outer (or tip) diameter, across the whole view
+    _, radius = detail_anchor(d, part)
+    profile = _view(doc, page, f"{key}Profile", detail, App.Vector(0, 0, 1), nice_scale(2 * radius, DETAIL_BOX[2]),
+                    DETAIL_BOX[:2], coarse=False)
+    caption = doc.addObject("TechDraw::DrawViewAnnotation", f"{key}ProfileCaption")
+    page.addView(caption)
+    caption.Text = [f"Tooth profile at +Y, {scale_text(profile.Scale)}"]
+    caption.TextSize = CAPTION_TEXT
+    caption.X, caption.Y = DETAIL_BOX[0], DETAIL_BOX[1] + 3 * radius * profile.Scale / 2 + 8
+    table = doc.addObject("TechDraw::DrawViewSpreadsheet", f"{key}Data")
+    page.addView(table)
+    rows = gear_rows(drive, part, outline)
+    table.Source = _sheet(doc, f"{key}GearData", rows)
+    table.CellEnd = f"B{len(rows)}"
+    table.TextSize = TABLE_TEXT
+    table.X, table.Y = TABLE_AT
+    return page
+
+
+def _remove_pages(drive):
+    """Remove the drive's pages made before, with their views, template, table and outlines."""
+    doc = drive.Document
+    for page in doc.findObjects("TechDraw::DrawPage"):
+        if getattr(page, "HarmonicDrive", None) != drive.Name:
+            continue
+        names = [page.Name, page.Template.Name if page.Template else None]
+        for view in page.Views:
+            names.append(view.Name)
+            source = getattr(view, "Source", None)
+            for obj in source if isinstance(source, list) else [source]:
+                if obj is not None and obj.TypeId in ("Spreadsheet::Sheet", "Part::FeaturePython") \
+                        and getattr(obj, "Drive", drive) == drive:
+                    names.append(obj.Name)
+        for obj in doc.Objects:  # the details' outlines hang off the whole ones
+            if getattr(obj, "Base", None) is not None and obj.Base.Name in names and hasattr(obj, "Drive"):
+                names.append(obj.Name)
+        for name in dict.fromkeys(n for n in names if n):
+            if doc.getObject(name) is not None:
+                doc.removeObject(name)
+
+
+def make_drawings(drive):
+    """The drive's drawing pages: the circular spline, and the flexspline (those made
+    before are replaced); recomputed. Returns the pages."""
+    _remove_pages(drive)
+    pages = [make_page(drive, "circular spline"), make_page(drive, "flexspline")]
+    drive.Document.recompute()
+    return pages
+
+
+def page_problem(page):
+    """What is wrong with a page after its recompute (a view without visible edges, a
+    table without its text), or None."""
+    for view in page.Views:
+        if view.isDerivedFrom("TechDraw::DrawViewPart") and not view.getVisibleEdges():
+            return f"{view.Label}: no visible edges"
+        if view.isDerivedFrom("TechDraw::DrawViewSpreadsheet") and "<text" not in view.Symbol:
+            return f"{view.Label}: an empty table"
+    return None
