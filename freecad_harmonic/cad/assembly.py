@@ -17,6 +17,9 @@ generator's turn on its revolute joint (its link's placement: drag it in the GUI
 to its spin, so it has no meaning for coaxial parts (measured: the solver crashes on a
 coaxial Gears or Belt joint, and between parts apart it leaves the second part still).
 
+A pancake drive's dynamic spline (Z_D = Z_F, the output) is a fourth link on its own
+revolute joint, bound to the flexspline's turn.
+
 FreeCAD 0.20 has no Assembly workbench: the same links and expressions in an
 App::Part, without joints.
 """
@@ -25,9 +28,12 @@ import FreeCAD as App
 from . import freecad_path
 from .feature import body, value
 
-#: names of the assembly's members
+#: names of the assembly's members (a pancake drive's dynamic spline also)
 LINKS = (("CircularSplineLink", None), ("WaveGeneratorLink", "WaveGeneratorBody"),
-         ("FlexsplineLink", "FlexsplineBody"))
+         ("FlexsplineLink", "FlexsplineBody"), ("DynamicSplineLink", "DynamicSplineBody"))
+#: the members that turn on their own revolute joint, and those that turn with the flexspline
+MOVING = ("WaveGeneratorLink", "FlexsplineLink", "DynamicSplineLink")
+OUTPUT = ("FlexsplineLink", "DynamicSplineLink")
 
 
 def has_assembly(doc):
@@ -70,6 +76,8 @@ def make_assembly(drive, name="HarmonicDriveAssembly", joints=None):
     links = {}
     for link_name, prop in LINKS:
         target = drive if prop is None else body(drive, prop)
+        if target is None:  # a standard drive has no dynamic spline
+            continue
         link = asm.newObject("App::Link", link_name) if joints else doc.addObject("App::Link", link_name)
         if not joints:
             asm.addObject(link)
@@ -81,9 +89,8 @@ def make_assembly(drive, name="HarmonicDriveAssembly", joints=None):
     sketch = body(drive, "ToothSpaceSketch")
     if sketch is not None and sketch.ViewObject is not None:
         sketch.ViewObject.Visibility = False
-    wg, fs = links["WaveGeneratorLink"], links["FlexsplineLink"]
+    wg = links["WaveGeneratorLink"]
     wg.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), -value(drive, "WaveGeneratorAngle")))
-    fs.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), 0))  # the angle may go negative
     # one source: the wave generator's turn drives the feature and the flexspline.
     # 1.0's solver writes placements back with either sign of the axis and angles in
     # [0, 360): read and bind the yaw there; 0.20 has no Yaw path (and no solver)
@@ -91,7 +98,11 @@ def make_assembly(drive, name="HarmonicDriveAssembly", joints=None):
         f"({wg.Name}.Placement.Rotation.Angle * {wg.Name}.Placement.Rotation.Axis.z)"
     drive.setExpression("WaveGeneratorAngle", f"-{psi}")
     path = ".Placement.Rotation.Yaw" if joints else ".Placement.Rotation.Angle"
-    fs.setExpression(path, f"-{psi} * ({drive.Name}.ZCircular - {drive.Name}.ZFlex) / {drive.Name}.ZFlex")
+    for name in OUTPUT:  # the dynamic spline is the output: it turns with the flexspline
+        if name in links:
+            links[name].Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), 0))
+            links[name].setExpression(path, f"-{psi} * ({drive.Name}.ZCircular - {drive.Name}.ZFlex) / "
+                                            f"{drive.Name}.ZFlex")
     if joints:
         _joints(asm, links)
     doc.recompute()
@@ -105,7 +116,7 @@ def _joints(asm, links):
     ground = group.newObject("App::FeaturePython", "GroundedCircularSpline")
     JointObject.GroundedJoint(ground, links["CircularSplineLink"])
     cs = links["CircularSplineLink"]
-    for part in ("WaveGeneratorLink", "FlexsplineLink"):
+    for part in (name for name in MOVING if name in links):
         joint = group.newObject("App::FeaturePython", part.replace("Link", "Revolute"))
         JointObject.Joint(joint, JointObject.JointTypes.index("Revolute"))
         # empty elements: each part's own origin and Z axis, the drive's axis
@@ -132,7 +143,7 @@ def turn(asm, degrees):
 
 
 def member(asm, name):
-    """The assembly's link ``name`` (CircularSplineLink, WaveGeneratorLink, FlexsplineLink)."""
+    """The assembly's link ``name`` (one of LINKS)."""
     for obj in asm.Group:
         if obj.TypeId == "App::Link" and obj.Name.rstrip("0123456789") == name:
             return obj

@@ -1,8 +1,9 @@
 """TechDraw pages of the circular spline and the flexspline (FreeCAD 0.20 and 1.0).
 
-Each page (ISO 7200 A3 landscape template, its title block filled) holds:
-- the axial view of the part as built (polygonal hidden-line removal: exact HLR of
-  400 B-spline faces takes about 40 s) with its outer diameter dimensioned;
+On the project's A3 sheet (resources/templates, title block filled), each page holds:
+- the axial view of the part's toothed end (one face, polygonal hidden-line removal in
+  about 1 s: exact HLR of its 400 B-spline edges takes 8 to 27 s) with its outer
+  diameter dimensioned;
 - a detail of the toothed profile around the tooth on +Y, with exact HLR, at a scale
   that shows three pitches;
 - the gear data table, a spreadsheet whose cells are expressions of the drive's
@@ -14,10 +15,12 @@ Each page (ISO 7200 A3 landscape template, its title block filled) holds:
 
 The views show ``DrawingOutline`` children that rebuild from the drive: the part as
 made (the flexspline round, the wave generator out), its toothed end as one face
-(no sector seams), and the edges of that face near +Y for the detail. Scales are the preferred
-drawing scales (ISO 5455: 1, 2, 5 x 10^k and their reductions).
+(no sector seams), and the edges of that face near +Y for the detail. Scales are the
+preferred drawing scales (ISO 5455: 1, 2, 5 x 10^k and their reductions).
 """
+import datetime
 import math
+import os
 
 import FreeCAD as App
 import TechDraw
@@ -25,16 +28,18 @@ import TechDraw
 from ..core.version import VERSION
 from .feature import design_properties
 
-#: the template (in FreeCAD's Mod/TechDraw/Templates) and its sheet (mm)
-TEMPLATE = "A3_Landscape_ISO7200TD.svg"
+#: the sheet: the project's own A3 template (the same on FreeCAD 0.20 and 1.0, whose
+#: templates differ in names and fields), its size (mm)
+TEMPLATE = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                        "resources", "templates", "A3_Landscape_harmonic.svg")
 SHEET = (420.0, 297.0)
 #: boxes (centre x, centre y, width, height; mm on the sheet) of the views and the table
 FRONT_BOX = (100.0, 205.0, 130.0, 130.0)
 DETAIL_BOX = (300.0, 195.0, 110.0, 110.0)
-TABLE_AT = (92.0, 72.0)
+TABLE_AT = (97.0, 72.0)
 #: the table's column widths and row height (spreadsheet pixels: 96 per inch on the
 #: sheet) and its text height (mm)
-TABLE_COLUMNS = (250, 140)
+TABLE_COLUMNS = (250, 175)
 TABLE_ROW = 17
 TABLE_TEXT = 9.0
 #: the detail's caption text height (mm)
@@ -72,7 +77,7 @@ def part_solid(drive, part):
         shape = drive.Shape.copy()
         shape.Placement = App.Placement()
         return shape
-    shape, _ = drive.Proxy.flexspline_shape(drive, drive.Proxy.result(drive))
+    shape, _ = drive.Proxy.flexspline_shape(drive, drive.Proxy.result(drive), volume=False)
     return shape
 
 
@@ -139,11 +144,17 @@ class DrawingOutline:
         obj.Proxy = self
 
     def execute(self, obj):
-        import Part
-
         drive = obj.Drive
         if drive is None or not hasattr(drive, "Proxy") or drive.Shape.isNull():
             return
+        self.build(obj)
+
+    @staticmethod
+    def build(obj):
+        """Give the outline its shape (and Length) from the drive."""
+        import Part
+
+        drive = obj.Drive
         if obj.Base is None:
             solid = part_solid(drive, obj.Part)
             obj.Length = solid.BoundBox.ZLength
@@ -231,14 +242,13 @@ def _sheet(doc, name, rows):
     return sheet
 
 
-def _template(doc, name, title, part_number, scale, note, number):
+def _template(doc, name, title, part_number, scale, note):
     template = doc.addObject("TechDraw::DrawSVGTemplate", name)
-    template.Template = App.getResourceDir() + "Mod/TechDraw/Templates/" + TEMPLATE
-    texts = dict(template.EditableTexts)
-    values = {"DRAWING_TITLE": title, "PN": part_number, "FC-SC": scale_text(scale), "FC-SI": "A3",
-              "FC-SH": "1 / 1", "AUTHOR_NAME": "freecad-harmonic", "FreeCAD_DRAWING": note, "DN": number,
-              "FC-DATE": __import__("datetime").date.today().strftime("%d/%m/%Y")}
-    template.EditableTexts = {key: values.get(key, text) for key, text in texts.items()}
+    template.Template = TEMPLATE
+    values = {"TITLE": title, "NOTE": note, "PART_NUMBER": part_number, "SCALE": scale_text(scale), "SIZE": "A3",
+              "SHEET": "1 / 1", "AUTHOR": f"freecad-harmonic {VERSION}",
+              "DATE": datetime.date.today().strftime("%d/%m/%Y")}
+    template.EditableTexts = {key: values.get(key, text) for key, text in dict(template.EditableTexts).items()}
     return template
 
 
@@ -259,7 +269,8 @@ def _outline(doc, name, drive, part, base=None):
     DrawingOutline(obj, drive, part, base)
     obj.Label = f"{drive.Label}_{name}"
     obj.Visibility = False
-    obj.recompute()
+    DrawingOutline.build(obj)  # now (the page's scale needs it), and not again in this recompute
+    obj.purgeTouched()
     return obj
 
 
@@ -281,7 +292,7 @@ def make_page(drive, part):
     note = (f"{d.tooth['form']} tooth, {d.wave_generator} wave generator, ratio {d.ratio:g}; "
             f"gear data in the table")
     page.Template = _template(doc, f"{key}Template", f"{part.capitalize()}, Z = {teeth}, m = {d.module:g} mm",
-                              f"{'CS' if part == 'circular spline' else 'FS'}-{teeth}", scale, note, drive.Label)
+                              f"{drive.Label}-{'CS' if part == 'circular spline' else 'FS'}-{teeth}", scale, note)
     front = _view(doc, page, f"{key}Front", outline, App.Vector(0, 0, 1), scale, FRONT_BOX[:2])
     front.recompute()
     TechDraw.makeExtentDim(front, [], 0)  # the outer (or tip) diameter, across the whole view
@@ -292,7 +303,8 @@ def make_page(drive, part):
     page.addView(caption)
     caption.Text = [f"Tooth profile at +Y, {scale_text(profile.Scale)}"]
     caption.TextSize = CAPTION_TEXT
-    caption.X, caption.Y = DETAIL_BOX[0], DETAIL_BOX[1] + 3 * radius * profile.Scale / 2 + 8
+    box = detail.Shape.BoundBox  # above the teeth drawn, whatever their height
+    caption.X, caption.Y = DETAIL_BOX[0], DETAIL_BOX[1] + (box.YMax - box.Center.y) * profile.Scale + 10
     table = doc.addObject("TechDraw::DrawViewSpreadsheet", f"{key}Data")
     page.addView(table)
     rows = gear_rows(drive, part, outline)
@@ -314,6 +326,7 @@ def _remove_pages(drive):
             names.append(view.Name)
             source = getattr(view, "Source", None)
             for obj in source if isinstance(source, list) else [source]:
+                obj = obj[0] if isinstance(obj, tuple) else obj  # a dimension's (object, subelements)
                 if obj is not None and obj.TypeId in ("Spreadsheet::Sheet", "Part::FeaturePython") \
                         and getattr(obj, "Drive", drive) == drive:
                     names.append(obj.Name)
@@ -327,16 +340,41 @@ def _remove_pages(drive):
 
 def make_drawings(drive):
     """The drive's drawing pages: the circular spline, and the flexspline (those made
-    before are replaced); recomputed. Returns the pages."""
+    before are replaced); recomputed and their views drawn. Returns the pages."""
     _remove_pages(drive)
     pages = [make_page(drive, "circular spline"), make_page(drive, "flexspline")]
     drive.Document.recompute()
+    wait_for_views(pages)
     return pages
+
+
+#: how long (s) wait_for_views waits for TechDraw's hidden-line threads
+HLR_WAIT = 300.0
+
+
+def wait_for_views(pages, timeout=HLR_WAIT):
+    """Let TechDraw finish its views. FreeCAD 1.0 runs exact hidden-line removal in a
+    thread whose result is attached by a Qt signal, so without an event loop (headless)
+    a view stays empty: a Qt core application is made when there is none, and events
+    are processed until every part view has edges or ``timeout`` s have passed."""
+    import time
+
+    try:
+        from PySide import QtCore
+    except ImportError:
+        from PySide2 import QtCore
+    app = QtCore.QCoreApplication.instance() or QtCore.QCoreApplication([])
+    views = [v for page in pages for v in page.Views if v.isDerivedFrom("TechDraw::DrawViewPart")]
+    end = time.monotonic() + timeout
+    while any(not v.getVisibleEdges() for v in views) and time.monotonic() < end:
+        app.processEvents()
+        time.sleep(0.01)
 
 
 def page_problem(page):
     """What is wrong with a page after its recompute (a view without visible edges, a
     table without its text), or None."""
+    wait_for_views([page])
     for view in page.Views:
         if view.isDerivedFrom("TechDraw::DrawViewPart") and not view.getVisibleEdges():
             return f"{view.Label}: no visible edges"

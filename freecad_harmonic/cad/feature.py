@@ -370,18 +370,19 @@ class HarmonicDrive:
             if child is not None and child.Placement != obj.Placement:  # an unchanged body stays untouched
                 child.Placement = obj.Placement
 
-    def flexspline_shape(self, obj, result, progress=0.0, deformed=False):
-        """The flexspline body (ring, cup or hat) and its volume (mm^3) at wave-generator
-        progress s (rad), deformed or round as made (the defaults: the part a drawing shows)."""
+    def flexspline_shape(self, obj, result, progress=0.0, deformed=False, volume=True):
+        """The flexspline body (ring, cup or hat) and its volume (mm^3; None unless
+        ``volume``) at wave-generator progress s (rad), deformed or round as made (the
+        defaults: the part a drawing shows)."""
         d = self.body_design(obj, result)
         width = built_width(obj, d) * (2 if d.drive == "pancake" else 1)
         if d.body_type == "ring":
             shape = bodies.flexspline(d, wave_generator(d), self.tooth_curve(result), width, progress, deformed)
-            return shape, shapes.prism_volume(shape, width)
+            return shape, shapes.prism_volume(shape, width) if volume else None
         dims = flexbody.dimensions(d, **body_dimensions(obj)._asdict())
         shape = flexbody.flexspline_body(d, result, result.figures.get("sections"),
                                          lambda o: self.curve_of(result, o), progress, deformed, dims)
-        return shape, shape.Volume
+        return shape, shape.Volume if volume else None
 
     def _dynamic_spline(self, obj, result, outer):
         """A pancake drive's dynamic spline (core.pancake): Z_F teeth cut by its own

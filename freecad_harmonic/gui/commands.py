@@ -180,6 +180,7 @@ class MakeDrawings(_Command):
             Gui.doCommand("hd_pages = hd_drawings.make_drawings(drive)")
             App.ActiveDocument.commitTransaction()
             Gui.doCommand("hd_pages[0].ViewObject.doubleClicked()")
+            Gui.doCommand("Gui.SendMsgToActiveView('ViewFit')")
         finally:
             QtGui.QApplication.restoreOverrideCursor()
 

@@ -117,3 +117,32 @@ def test_the_part_fallback_works_on_every_version(doc):
     assert asm.TypeId == "App::Part"  # the 0.20 way is there on every version
     out = assembly.turn(asm, 20.0)
     assert wrap(out) == pytest.approx(expected_turn(80, 82, 20.0), abs=1e-9)
+
+
+def test_a_pancake_drives_dynamic_spline_turns_on_its_own_joint_with_the_flexspline(doc):
+    """Drive pancake: the dynamic spline is a fourth link (on its own revolute joint on
+    1.0) turning with the flexspline; placed, it coincides vertex by vertex with the
+    dynamic spline the drive itself builds at that wave-generator angle."""
+    from scipy.spatial import cKDTree
+
+    psi = 30.0
+    drive = make_harmonic_drive(doc, Drive="pancake", ZFlex=60, ZCircular=62, Module=0.5)
+    drive.WaveGeneratorAngle = -psi
+    doc.recompute()
+    assert drive.Status.startswith("ok"), drive.Status
+    reference = doc.getObject(drive.DynamicSplineBody).Shape.copy()
+    asm = assembly.make_assembly(drive)
+    out = assembly.turn(asm, psi)
+    assert out == pytest.approx(expected_turn(60, 62, psi), abs=1e-9)
+    link = assembly.member(asm, "DynamicSplineLink")
+    assert wrap(assembly.signed_turn(link.Placement)) == pytest.approx(out, abs=1e-9)
+    placed = link.LinkedObject.Shape.copy()
+    placed.Placement = link.Placement.multiply(placed.Placement)
+    ref = np.array([tuple(v.Point) for v in reference.Vertexes])
+    got = np.array([tuple(v.Point) for v in placed.Vertexes])
+    assert len(ref) == len(got)
+    assert cKDTree(ref).query(got)[0].max() < 1e-6
+    if asm.TypeId.startswith("Assembly"):
+        joints = [o.Label for o in doc.Objects if o.Label.endswith("revolute (drive axis)")]
+        assert sorted(joints) == ["DynamicSpline revolute (drive axis)", "Flexspline revolute (drive axis)",
+                                  "WaveGenerator revolute (drive axis)"]

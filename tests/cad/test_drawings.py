@@ -62,9 +62,11 @@ def test_the_readmes_drawings_command_makes_pages_that_reopen_and_follow_the_dri
     doc = App.openDocument(str(out / "drive.FCStd"))
     try:
         drive = doc.getObject("HarmonicDrive")
-        drive.touch()
-        doc.recompute()
         pages = {p.Name: p for p in doc.findObjects("TechDraw::DrawPage")}
+        for page in pages.values():  # a view's lines are not saved: drawn again from the saved outlines
+            for view in page.Views:
+                view.touch()
+        doc.recompute()
         assert set(pages) == {"CircularSplineDrawing", "FlexsplineDrawing"}
         for page in pages.values():
             assert drawings.page_problem(page) is None
