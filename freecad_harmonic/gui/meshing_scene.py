@@ -10,7 +10,7 @@ import numpy as np
 from ..core import coning
 from ..core.fitting import evaluate
 from ..core.flexspline import neutral_offset_curve, place_points, tooth_poses
-from ..core.kinematics import wave_generator
+from ..core.kinematics import ROLLING, rolling_elements, wave_generator
 
 #: points per tooth outline in the picture (the solid bodies keep the exact curve)
 TOOTH_POINTS = 24
@@ -79,15 +79,31 @@ class Geometry:
                 tube.append(np.column_stack([c, np.full(len(c), z)]))
         return ring, np.vstack(tube)
 
+    def rolling(self):
+        """The wave generator is rollers or discs (drawn as cylinders), not a cam."""
+        return self.design.wave_generator in ROLLING
+
     def wave_generator(self, angle_deg, bore):
-        """Cam rings: outer (the flexspline's bore) and the cam's bore, at z = 0 and b."""
+        """A cam's rings: outer (the flexspline's bore) and the cam's bore, at z = 0 and b.
+        Rollers or discs (core.kinematics.rolling_elements, turned with the wave
+        generator as the bodies are): each its circle at its two ends (rollers over the
+        face width, discs over one half each)."""
         d = self.design
         progress = np.radians(angle_deg) * d.z_circular / d.z_flex
         ds, wg = self._wg(self.levels[1][1])
-        cam = neutral_offset_curve(wg, self.race, progress, True, samples=ROUND_POINTS)
         t = np.linspace(0, 2 * np.pi, ROUND_POINTS, endpoint=False)
-        hole = np.column_stack([bore * np.sin(t), bore * np.cos(t)])
         out = []
+        if self.rolling():
+            turn = wg.z_ratio * progress
+            c, s = np.cos(turn), np.sin(turn)
+            for k, (x, y, r) in enumerate(rolling_elements(ds, wg)):
+                cx, cy = x * c + y * s, -x * s + y * c
+                ends = (0.0, self.width) if d.wave_generator != "disc" else (k * self.width / 2, (k + 1) * self.width / 2)
+                for z in ends:
+                    out.append(np.column_stack([cx + r * np.cos(t), cy + r * np.sin(t), np.full(len(t), z)]))
+            return np.vstack(out)
+        cam = neutral_offset_curve(wg, self.race, progress, True, samples=ROUND_POINTS)
+        hole = np.column_stack([bore * np.sin(t), bore * np.cos(t)])
         for z in (0.0, self.width):
             for c in (cam, hole):
                 out.append(np.column_stack([c, np.full(len(c), z)]))
@@ -106,10 +122,18 @@ class Geometry:
             out += [bands(m, a, b), bands(m, a + m, b + m)]                # bore and outside
         return np.concatenate(out)
 
-    @staticmethod
-    def round_faces():
+    def round_faces(self):
+        """The wave generator's faces: a cam's two end rings, outside and bore; each
+        roller's or disc's side and its two end caps."""
         m = ROUND_POINTS
-        return np.concatenate([bands(m, 0, m), bands(m, 2 * m, 3 * m), bands(m, 0, 2 * m), bands(m, m, 3 * m)])
+        if not self.rolling():
+            return np.concatenate([bands(m, 0, m), bands(m, 2 * m, 3 * m), bands(m, 0, 2 * m), bands(m, m, 3 * m)])
+        out = []
+        for k in range(len(rolling_elements(*self._wg(self.levels[1][1])))):
+            a = 2 * m * k
+            out += [bands(m, a, a + m), np.append(np.arange(a + m - 1, a - 1, -1), -1),
+                    np.append(np.arange(a + m, a + 2 * m), -1)]
+        return np.concatenate(out)
 
 
 class ShadedSet:
