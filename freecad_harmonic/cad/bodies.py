@@ -140,6 +140,15 @@ def _ring_sectors(points, inner_radius, count=4):
     return out
 
 
+def wave_generator_parts(design, count):
+    """Names of the ``count`` solids of :func:`wave_generator`, in its order: the cam and
+    its bearing, or roller_1 ... / disc_1 ..."""
+    if design.wave_generator in ROLLING:
+        kind = "disc" if design.wave_generator == "disc" else "roller"
+        return [f"{kind}_{k + 1}" for k in range(count)]
+    return ["cam", "bearing"][:count] + [f"part_{k + 1}" for k in range(2, count)]
+
+
 def wave_generator(design, wg, width, progress=0.0):
     """The wave generator as solids in a compound. A cam (every wave generator but
     rollers and discs): the cam (bore CAM_BORE r_m) out to the bearing's inner race,

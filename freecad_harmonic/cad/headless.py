@@ -1,8 +1,9 @@
 """``python3 -m freecad_harmonic build``: the drive as a FreeCAD document and STEP/STL.
 
 Writes DIR/drive.FCStd, DIR/circular_spline.step, DIR/flexspline.step and
-DIR/wave_generator.step when asked (and .stl of each with --stl; a pancake drive also
-DIR/dynamic_spline.step), the bore as
+DIR/wave_generator.step when asked (and .stl of each with --stl, a closed mesh per
+file: the wave generator's parts as wave_generator_cam.stl and _bearing.stl, or
+_roller_1.stl ..., _disc_1.stl ...; a pancake drive also DIR/dynamic_spline.step), the bore as
 bore.dxf (SPLINE and ARC entities), bore_edm.dxf (ARC and LINE entities within
 --edm-tolerance), bore.svg, bore.csv (and bore_polyline.dxf with --dxf-polyline), plus the engine's outputs and pictures (envelope.csv, profile.csv,
 report.json, envelope.png, fit_deviation.png, and sections.png for a cup or hat with
@@ -44,6 +45,7 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
                           f"{rims.outer_diameter(design):.4g} mm)")
     staging = outputs.Staging(out, list(inputs) + [data.get("tooth", {}).get("file")])
     App = freecad_path.ensure()
+    from . import bodies
     from .feature import make_harmonic_drive, properties_from_design
 
     doc = App.newDocument("HarmonicDrive")
@@ -86,10 +88,14 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
                 step = os.path.join(tmp, f"{name}.step")
                 body.Shape.exportStep(step)
                 written.append(step)
-                if stl:
-                    path = os.path.join(tmp, f"{name}.stl")
-                    export_stl(body.Shape, path, result.design.module)
-                    written.append(path)
+                if stl:  # one closed mesh per file: a wave generator's parts each in their own
+                    solids = body.Shape.Solids
+                    names = [name] if len(solids) == 1 else \
+                        [f"{name}_{part}" for part in bodies.wave_generator_parts(result.design, len(solids))]
+                    for part, solid in zip(names, solids):
+                        path = os.path.join(tmp, f"{part}.stl")
+                        export_stl(solid if len(solids) > 1 else body.Shape, path, result.design.module)
+                        written.append(path)
             written += list(files.write_envelope_outputs(result, tmp).values())
             from ..report import plots
             plots.envelope_figures(result, tmp)

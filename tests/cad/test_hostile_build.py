@@ -220,7 +220,8 @@ def test_the_printable_example_builds_as_the_readme_says(tmp_path):
                           env=dict(os.environ, PYTHONPATH=ROOT))
     assert proc.returncode == 0, proc.stderr
     assert "interference of the solids: none" in proc.stdout
-    for name in ("circular_spline", "flexspline"):
+    for name in ("circular_spline", "flexspline", "wave_generator_cam", "wave_generator_bearing"):
         mesh = Mesh.Mesh(str(out / f"{name}.stl"))
         assert mesh.isSolid() and not mesh.hasNonManifolds(), name
         assert (out / f"{name}.stl").stat().st_size < 5e6
+    assert not (out / "wave_generator.stl").exists()  # its two parts touch: one closed mesh each
