@@ -344,12 +344,13 @@ def per_tooth(pairs, values):
     return values.reshape(int(pairs.section.max()) + 1, -1).sum(axis=0)
 
 
-def torque_curve(design, outline, curves, torques, progress=0.0, sections=None):
+def torque_curve(design, outline, curves, torques, progress=0.0, sections=None, material=STEEL):
     """A :class:`Load` per torque (N mm) at one wave-generator progress (``sections``:
-    the face width's :class:`Section` list, see :func:`mesh_pairs`)."""
+    the face width's :class:`Section` list, see :func:`mesh_pairs`; ``material``: (E in
+    MPa, nu) of both splines)."""
     sides = {"right" if t >= 0 else "left" for t in torques}
-    meshes = {side: mesh_pairs(design, outline, curves, progress, side, sections) for side in sides}
-    tube = tube_compliance(design)
+    meshes = {side: mesh_pairs(design, outline, curves, progress, side, sections, material) for side in sides}
+    tube = tube_compliance(design, material)
     out = []
     for t in torques:
         pairs, comp = meshes["right" if t >= 0 else "left"]
@@ -381,22 +382,23 @@ def stiffness(torques, twists, t1, t2):
 LOST_MOTION_SHARE = 0.04
 
 
-def lost_motion(design, outline, curves, torque, progress=0.0, sections=None):
+def lost_motion(design, outline, curves, torque, progress=0.0, sections=None, material=STEEL):
     """The lost motion (rad) at +-``torque`` (N mm): twist(+T) - twist(-T), each flank
     loaded from its own gaps (the mesh's clearance on both flanks plus the
     deflections; no friction, so no hysteresis)."""
-    up, down = torque_curve(design, outline, curves, [abs(torque), -abs(torque)], progress, sections)
+    up, down = torque_curve(design, outline, curves, [abs(torque), -abs(torque)], progress, sections, material)
     return up.twist - down.twist
 
 
-def transmission_error(design, outline, curves, torque, count=61, sections=None):
+def transmission_error(design, outline, curves, torque, count=61, sections=None, material=STEEL):
     """The flexspline's twist (rad) at constant torque while the wave generator turns
     one mesh period: progress s = 0 .. 2 pi / Z_F (rad), after which every tooth stands
     where its neighbour stood (the ideal mesh repeats it Z_F times per turn of the
     wave generator); returns (progress, twist). Its peak to peak is the loaded
     transmission error of the mesh (the unloaded conjugate mesh has none)."""
     progress = np.linspace(0.0, 2 * np.pi / design.z_flex, count)
-    twist = np.array([torque_curve(design, outline, curves, [torque], s, sections)[0].twist for s in progress])
+    twist = np.array([torque_curve(design, outline, curves, [torque], s, sections, material)[0].twist
+                      for s in progress])
     return progress, twist
 
 

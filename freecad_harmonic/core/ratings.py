@@ -148,19 +148,29 @@ class Mesh:
         ratchet = self.ratcheting_torque()
         out = {"ratcheting": ratchet / SAFETY["ratcheting"] if ratchet else None,
                "buckling": self.buckling / SAFETY["buckling"] if self.buckling else None,
-               "fatigue": _first(lambda t: self.fatigue(t) < SAFETY["fatigue"]),
-               "contact": _first(lambda t: self.pressure(t) > CONTACT_LIMIT)}
+               "fatigue": _first(lambda t: self.fatigue(t) < SAFETY["fatigue"])}
+        if "contact" not in self.unchecked():
+            out["contact"] = _first(lambda t: self.pressure(t) > CONTACT_LIMIT)
         return out, ratchet
+
+    def unchecked(self):
+        """{limit: why}: the limits this mesh cannot vouch for. CONTACT_LIMIT is a
+        steel's allowable contact pressure: with another material it is no limit."""
+        if tuple(self.material) == tuple(load.STEEL):
+            return {}
+        return {"contact": f"its allowable pressure ({CONTACT_LIMIT:g} MPa) is steel's, not that of E = "
+                           f"{self.material[0]:g} MPa"}
 
     def rating(self):
         """The rated torque (N mm), its limiting limit, every limit's torque and the
         ratcheting torque (N mm; None where a limit is not reached below CEILING)."""
         limits, ratchet = self.limits()
         found = {k: v for k, v in limits.items() if v is not None}
+        common = {"limits": limits, "ratcheting_torque": ratchet, "unchecked": self.unchecked()}
         if not found:
-            return {"rated_torque": None, "limited_by": None, "limits": limits, "ratcheting_torque": ratchet}
+            return {"rated_torque": None, "limited_by": None, **common}
         name = min(found, key=found.get)
-        return {"rated_torque": found[name], "limited_by": name, "limits": limits, "ratcheting_torque": ratchet}
+        return {"rated_torque": found[name], "limited_by": name, **common}
 
 
 def _first(broken):

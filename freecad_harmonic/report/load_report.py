@@ -45,20 +45,23 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
     curves = coning.working_curves(result)
     sections = coning.load_sections(result)
     progress = math.radians(psi_deg) * d.z_circular / d.z_flex
-    curve = load.torque_curve(d, result.outline, curves, torques, progress, sections)
-    stiff = load.stiffness([c.torque for c in curve], [c.twist for c in curve], t1, t2)
-    turn, twist = load.transmission_error(d, result.outline, curves, te_torque, sections=sections)
-    buckling = load.buckling_torque(d)
     mesh = ratings.mesh_of(result, progress, settings, outer_diameter)
+    material = mesh.material  # the stress settings' E and nu (steel unless the design file says)
+    curve = load.torque_curve(d, result.outline, curves, torques, progress, sections, material)
+    stiff = load.stiffness([c.torque for c in curve], [c.twist for c in curve], t1, t2)
+    turn, twist = load.transmission_error(d, result.outline, curves, te_torque, sections=sections,
+                                          material=material)
+    buckling = load.buckling_torque(d, material)
     rating = mesh.rating()
     rated = rating["rated_torque"]
-    pressure = [float(ratings.contact_pressure(d, c.pairs, c.forces).max()) for c in curve]
+    pressure = [float(ratings.contact_pressure(d, c.pairs, c.forces, material).max()) for c in curve]
     radial = [ratings.radial_load(c.pairs, c.forces) for c in curve]
-    lost = (load.lost_motion(d, result.outline, curves, load.LOST_MOTION_SHARE * rated, progress, sections)
-            if rated else None)
+    lost = (load.lost_motion(d, result.outline, curves, load.LOST_MOTION_SHARE * rated, progress, sections,
+                             material) if rated else None)
     last = curve[-1]
     report = {
         "design": design.to_dict(), "derived": d.derived(), "model": MODEL, "psi_deg": psi_deg,
+        "material": {"youngs_modulus_MPa": material[0], "poisson_ratio": material[1]},
         "torques": [{"torque_Nm": c.torque / 1e3, "twist_arcsec": c.twist * ARCSEC, "loaded_pairs": c.loaded,
                      "max_force_N": c.max_force, "forces_N": c.forces, "max_contact_pressure_MPa": p,
                      "radial_load_N": w, "rim_lift_mm": mesh.c_r * w,
@@ -71,6 +74,7 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
                   "sections": len(sections) if sections else 1},
         "rating": {"rated_torque_Nm": _nm(rated), "limited_by": rating["limited_by"],
                    "limits_Nm": {k: _nm(v) for k, v in rating["limits"].items()},
+                   "unchecked": rating["unchecked"],
                    "ratcheting_torque_Nm": _nm(rating["ratcheting_torque"] or None),
                    "lost_motion_arcmin": lost * ARCSEC / 60 if lost is not None else None,
                    "lost_motion_at_Nm": load.LOST_MOTION_SHARE * rated / 1e3 if rated else None,
@@ -102,6 +106,8 @@ def summary(report, body_type):
                      + ", ".join(f"{k} {v:.4g} N m" for k, v in rating["limits_Nm"].items() if v is not None)
                      + (f"; ratcheting torque {rating['ratcheting_torque_Nm']:.4g} N m"
                         if rating["ratcheting_torque_Nm"] else ""))
+    for name, why in rating["unchecked"].items():
+        lines.append(f"not checked: {name} ({why})")
     lines.append("Load: " + report["verdict"]["summary"])
     if rating["lost_motion_arcmin"] is not None:
         lines.append(f"lost motion at +-{load.LOST_MOTION_SHARE * 100:g} % of the rated torque "

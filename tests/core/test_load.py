@@ -184,3 +184,31 @@ def test_a_cup_is_loaded_over_the_sections_it_is_built_of():
         expected = np.maximum(p.arm * c.mesh_twist - p.gap, 0.0) / c.compliance
         assert np.allclose(c.forces, expected, rtol=1e-9, atol=1e-9)
         assert len(load.per_tooth(p, c.forces)) == d.z_flex
+
+
+def test_the_load_report_takes_the_design_files_material_everywhere():
+    """load_report.build with the stress settings' E (PETG's 2000 MPa against steel's
+    210000, the same nu): every compliance scales as 1 / E, so the twist at a torque
+    grows, by no more than the E ratio (the gaps closed first do not scale); the cup's
+    buckling torque scales exactly as E (tau_cr ~ E / (1 - nu^2)^(5/8)); the report
+    names the material."""
+    from freecad_harmonic.core import Design, run_design
+    from freecad_harmonic.core.stress import StressSettings
+    from freecad_harmonic.report import load_report
+
+    design = Design(body_type="cup", sections=1)
+    result = run_design(design)
+    runs = {}
+    for e in (210000.0, 2000.0):
+        settings = StressSettings(youngs_modulus=e, poisson_ratio=0.3)
+        runs[e] = load_report.build(design, result, [5e3, 20e3], 0.0, 2e3, 10e3, 10e3, settings).report
+    steel, petg = runs[210000.0], runs[2000.0]
+    assert petg["material"] == {"youngs_modulus_MPa": 2000.0, "poisson_ratio": 0.3}
+    ratio = 210000.0 / 2000.0
+    for a, b in zip(steel["torques"], petg["torques"]):
+        assert 1.0 < b["twist_arcsec"] / a["twist_arcsec"] <= ratio * (1 + 1e-9)
+    # steel's allowable contact pressure is no limit of PETG: not checked, and said so
+    assert "contact" in steel["rating"]["limits_Nm"] and steel["rating"]["unchecked"] == {}
+    assert "contact" not in petg["rating"]["limits_Nm"] and "steel" in petg["rating"]["unchecked"]["contact"]
+    assert petg["buckling_torque_Nm"] * ratio == pytest.approx(steel["buckling_torque_Nm"],
+                                                               rel=1e-12)
