@@ -316,31 +316,38 @@ def make_page(drive, part):
 
 
 def _remove_pages(drive):
-    """Remove the drive's pages made before, with their views, template, table and outlines."""
+    """Remove the drive's pages made before, with their views, template, table and
+    outlines, in this order: dimensions, views, the page, its template, then what the
+    views showed, details before the outlines they hang off (FreeCAD 1.0 crashes when
+    a page goes before its views)."""
     doc = drive.Document
     for page in doc.findObjects("TechDraw::DrawPage"):
         if getattr(page, "HarmonicDrive", None) != drive.Name:
             continue
-        names = [page.Name, page.Template.Name if page.Template else None]
-        for view in page.Views:
-            names.append(view.Name)
+        views = sorted(page.Views, key=lambda v: not v.isDerivedFrom("TechDraw::DrawViewDimension"))
+        shown = []
+        for view in views:
             source = getattr(view, "Source", None)
             for obj in source if isinstance(source, list) else [source]:
                 obj = obj[0] if isinstance(obj, tuple) else obj  # a dimension's (object, subelements)
                 if obj is not None and obj.TypeId in ("Spreadsheet::Sheet", "Part::FeaturePython") \
-                        and getattr(obj, "Drive", drive) == drive:
-                    names.append(obj.Name)
-        for obj in doc.Objects:  # the details' outlines hang off the whole ones
-            if getattr(obj, "Base", None) is not None and obj.Base.Name in names and hasattr(obj, "Drive"):
-                names.append(obj.Name)
-        for name in dict.fromkeys(n for n in names if n):
+                        and getattr(obj, "Drive", drive) == drive and obj not in shown:
+                    shown.append(obj)
+        shown += [o for o in doc.Objects if hasattr(o, "Drive") and getattr(o, "Base", None) in shown
+                  and o not in shown]
+        shown.sort(key=lambda o: getattr(o, "Base", None) is None)  # details first
+        names = [v.Name for v in views] + [page.Name] + ([page.Template.Name] if page.Template else []) \
+            + [o.Name for o in shown]
+        for name in names:
             if doc.getObject(name) is not None:
                 doc.removeObject(name)
 
 
 def make_drawings(drive):
     """The drive's drawing pages: the circular spline, and the flexspline (those made
-    before are replaced); recomputed and their views drawn. Returns the pages."""
+    before are replaced: in the GUI, close their windows first, as the Drawings command
+    does, since FreeCAD 1.0 crashes when an open page is deleted); recomputed and their
+    views drawn. Returns the pages."""
     _remove_pages(drive)
     pages = [make_page(drive, "circular spline"), make_page(drive, "flexspline")]
     drive.Document.recompute()

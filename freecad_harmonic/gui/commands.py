@@ -163,6 +163,19 @@ class MakeAssembly(_Command):
         App.ActiveDocument.commitTransaction()
 
 
+def close_page_windows(drive):
+    """Close the windows of the drive's drawing pages (they are about to be made anew)."""
+    from PySide import QtGui
+    labels = {p.Label for p in drive.Document.findObjects("TechDraw::DrawPage")
+              if getattr(p, "HarmonicDrive", None) == drive.Name}
+    area = Gui.getMainWindow().findChild(QtGui.QMdiArea)
+    for window in area.subWindowList() if area is not None and labels else []:
+        title = window.windowTitle()
+        if any(title == label or title.startswith(label + " ") or title.startswith(label + ":") for label in labels):
+            window.close()
+    QtGui.QApplication.processEvents()
+
+
 class MakeDrawings(_Command):
     icon = "HarmonicDriveDrawing.svg"
     menu = "Drawings"
@@ -172,6 +185,7 @@ class MakeDrawings(_Command):
 
     def Activated(self):
         from PySide import QtCore, QtGui
+        close_page_windows(selected_drive())  # FreeCAD 1.0 crashes when an open page is deleted
         QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
         try:
             App.ActiveDocument.openTransaction("Harmonic drive drawings")

@@ -202,6 +202,9 @@ def main():
         import freecad_harmonic.cad.drawings as hd_drawings
         report["drawing_pages"] = [p.Name for p in pages]
         report["drawing_problems"] = [hd_drawings.page_problem(p) for p in pages]
+        import re
+        table = next(v for v in pages[0].Views if v.isDerivedFrom("TechDraw::DrawViewSpreadsheet"))
+        report["drawing_table"] = re.findall(r">([^<>]+)</text>", table.Symbol)
         for _ in range(20):
             QtGui.QApplication.processEvents()
         report["drawing_svg"] = os.path.join(OUT, "drawing.svg")

@@ -45,7 +45,9 @@ def non_background(path):
 
 
 #: lines FreeCAD itself writes into the Report view on a first start (not the workbench's)
-FREECAD_OWN = ("Migrating Start Workbench to Start command",)
+FREECAD_OWN = ("Migrating Start Workbench to Start command",
+               # TechDraw on Debian 13's FreeCAD 1.0, at its first page: two fonts the package lacks
+               "TechDraw failed to load font file")
 
 
 def test_no_python_exception_and_a_clean_report_view(session):
@@ -88,8 +90,11 @@ def test_drawings_command_makes_the_pages_and_they_export(session):
     export of the first holding the gear data table; run again, the same two pages."""
     assert session["drawing_pages"] == ["CircularSplineDrawing", "FlexsplineDrawing"]
     assert session["drawing_problems"] == [None, None]
+    table = session["drawing_table"]
+    assert table[table.index("Module m") + len(table) // 2] == "0.5 mm" and "Dimension between 2 pins" in table
+    # TechDraw's export (1.0 writes the table's text as paths, the sheet's fields as text)
     svg = open(session["drawing_svg"], encoding="utf-8").read()
-    assert "Module m" in svg and "0.5 mm" in svg and "Dimension between 2 pins" in svg
+    assert "Circular spline, Z = 82, m = 0.5 mm" in svg and svg.count("<path") > 100
     assert session["drawing_pages_again"] == ["CircularSplineDrawing", "FlexsplineDrawing"]
     assert non_background(session["drawing_window"]) > 0.02
 
