@@ -27,6 +27,7 @@ import TechDraw
 
 from ..core.version import VERSION
 from .feature import design_properties
+from .persistence import Stateless
 
 #: the sheet: the project's own A3 template (the same on FreeCAD 0.20 and 1.0, whose
 #: templates differ in names and fields), its size (mm)
@@ -126,7 +127,7 @@ def near(edges, centre, radius):
     return [e for e in edges if e.BoundBox.isInside(centre) or e.distToShape(point)[0] <= radius]
 
 
-class DrawingOutline:
+class DrawingOutline(Stateless):
     """Proxy of the outline a drawing view shows: the toothed end of a part as made
     (one face), or with Base set, the edges of Base near the tooth on +Y (the detail).
     Never rename: files store this class path."""
@@ -162,15 +163,6 @@ class DrawingOutline:
             return
         centre, radius = detail_anchor(drive.Proxy.result(drive).design, obj.Part)
         obj.Shape = Part.Compound(near(obj.Base.Shape.Edges, centre, radius))
-
-    def dumps(self):
-        return {"schema": 1}
-
-    def loads(self, state):
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
 
 
 def _num(prop, digits, unit=None, suffix=None):

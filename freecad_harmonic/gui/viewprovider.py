@@ -5,13 +5,14 @@ import os
 import FreeCADGui as Gui
 from PySide import QtGui
 
+from ..cad.persistence import Stateless
 from .commands import ICONS
 
 COLORS = {"drive": (0.55, 0.60, 0.68), "FlexsplineBody": (0.85, 0.55, 0.20),
           "WaveGeneratorBody": (0.35, 0.55, 0.35)}
 
 
-class ViewProviderHarmonicDrive:
+class ViewProviderHarmonicDrive(Stateless):
     """Never rename: files store this class path."""
 
     def __init__(self, vobj):
@@ -52,14 +53,6 @@ class ViewProviderHarmonicDrive:
         Gui.Control.closeDialog()
         return True
 
-    def dumps(self):
-        return {"schema": 1}
-
-    def loads(self, state):
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
 
 
 def attach_view_provider(obj):

@@ -1,7 +1,9 @@
 """The house as drawn from its sources (ast, every import including those inside
 functions): the layers core <- report <- cad <- gui point one way, nothing inside a
 layer imports the top-level modules (cli, painters), no two modules import each
-other through any chain, and core and report never reach FreeCAD or Qt."""
+other through any chain, core and report never reach FreeCAD or Qt, and cad uses no
+Qt widget (only QtCore: FreeCAD 1.0's TechDraw attaches its views by Qt signals, which
+a headless build must let through, cad.drawings.wait_for_views)."""
 import ast
 import os
 
@@ -10,7 +12,25 @@ LAYERS = {"core": 0, "report": 1, "cad": 2, "gui": 3}
 #: external modules a layer may not import, the layers below inheriting the ban
 FORBIDDEN = {"core": {"FreeCAD", "FreeCADGui", "Part", "PySide", "PySide2", "matplotlib", "Fem", "Mesh"},
              "report": {"FreeCAD", "FreeCADGui", "Part", "PySide", "PySide2", "Fem", "Mesh"},
-             "cad": {"FreeCADGui", "PySide", "PySide2"}}
+             "cad": {"FreeCADGui", "PySide.QtGui", "PySide.QtWidgets", "PySide2.QtGui", "PySide2.QtWidgets"}}
+#: Qt bindings: their imports are recorded with the Qt module (PySide.QtCore), a ban of
+#: the binding bans every module of it
+QT = ("PySide", "PySide2", "PySide6")
+
+
+def _external(target, names=()):
+    """The recorded names of an external import: the top-level name, or for a Qt
+    binding each Qt module imported (PySide.QtCore)."""
+    top = target.split(".")[0]
+    if top not in QT:
+        return {top}
+    if "." in target:
+        return {".".join(target.split(".")[:2])}
+    return {f"{top}.{n}" for n in names} or {top}
+
+
+def _banned(name, forbidden):
+    return any(name == f or name.startswith(f + ".") for f in forbidden)
 
 
 def _modules(root=ROOT):
@@ -39,7 +59,7 @@ def _imports(modules):
                 else:
                     target = node.module or ""
                 if not target.startswith("freecad_harmonic"):
-                    outer.add(target.split(".")[0])
+                    outer |= _external(target, [a.name for a in node.names])
                     continue
                 for alias in node.names:
                     inner.add(f"{target}.{alias.name}" if f"{target}.{alias.name}" in modules else target)
@@ -48,7 +68,7 @@ def _imports(modules):
                     if alias.name.startswith("freecad_harmonic"):
                         inner.add(alias.name)
                     else:
-                        outer.add(alias.name.split(".")[0])
+                        outer |= _external(alias.name)
         graph[module] = ({m for m in inner if m in modules and m != module}, outer)
     return graph
 
@@ -69,7 +89,7 @@ def test_the_layers_point_one_way_and_stay_off_freecad_below_cad():
             theirs = _layer(other)
             if theirs is None or LAYERS[theirs] > LAYERS[mine]:
                 up.append(f"{module} -> {other}")
-        banned += [f"{module} imports {name}" for name in outer & FORBIDDEN.get(mine, set())]
+        banned += [f"{module} imports {name}" for name in sorted(outer) if _banned(name, FORBIDDEN.get(mine, ()))]
     assert not up, up
     assert not banned, banned
 
