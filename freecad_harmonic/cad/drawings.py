@@ -26,6 +26,7 @@ import FreeCAD as App
 import TechDraw
 
 from ..core.version import VERSION
+from . import shapes
 from .feature import design_properties
 from .persistence import Stateless
 
@@ -106,9 +107,20 @@ def end_outline(solid):
                     edges.append(edge)
         if len(edges) > len(best):
             best = edges
-    wires = [Part.Wire(group) for group in Part.sortEdges(best)]
-    face = Part.makeFace(wires, "Part::FaceMakerBullseye")
-    face.translate(App.Vector(0, 0, -face.BoundBox.ZMin))
+    # the largest wire outside, counter-clockwise, the others holes, clockwise: a face on
+    # the plane made directly from the valid solid's own edges (FreeCAD 1.0's face makers
+    # take 30 s on a flexspline's toothed wire, this 2 s; and no isValid: OCC's check of
+    # that face alone takes 37 s on 0.20; the tests hold its area to the solid's volume)
+    wires = sorted((Part.Wire(group) for group in Part.sortEdges(best)), key=lambda w: -w.BoundBox.DiagonalLength)
+    oriented = []
+    for k, wire in enumerate(wires):
+        wire = wire.copy()
+        if shapes.counter_clockwise(wire) != (k == 0):
+            wire.reverse()
+        oriented.append(wire)
+    z = oriented[0].BoundBox.ZMin
+    face = Part.Face(Part.Plane(App.Vector(0, 0, z), App.Vector(0, 0, 1)), oriented)
+    face.translate(App.Vector(0, 0, -z))
     return face
 
 

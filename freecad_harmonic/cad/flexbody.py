@@ -59,12 +59,12 @@ def _arcs(radius, count, z, shift=0.5):
 def _planar(z, outer, holes=()):
     """Planar face at height z: outer boundary (edges in order) and hole wires."""
     wire = Part.Wire(outer) if not isinstance(outer, Part.Wire) else outer
-    if not shapes._counter_clockwise(wire):
+    if not shapes.counter_clockwise(wire):
         wire.reverse()
     inner = []
     for h in holes:
         h = Part.Wire(h) if not isinstance(h, Part.Wire) else h
-        if shapes._counter_clockwise(h):
+        if shapes.counter_clockwise(h):
             h.reverse()
         inner.append(h)
     return Part.Face(Part.Plane(App.Vector(0, 0, z), App.Vector(0, 0, 1)), [wire] + inner)

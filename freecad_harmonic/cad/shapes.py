@@ -99,7 +99,7 @@ def _cap(oe, ie, z, flip):
     b0, b1 = _chain_ends(ie)
     wire = Part.Wire(oe + [_line(a1, b1)] + ie[::-1] + [_line(b0, a0)])
     if flip is None:
-        flip = not _counter_clockwise(wire)
+        flip = not counter_clockwise(wire)
     if flip:  # a plane's face inside a clockwise wire is its outside
         wire.reverse()
     return Part.Face(Part.Plane(App.Vector(0, 0, z), App.Vector(0, 0, 1)), wire), flip
@@ -179,7 +179,7 @@ def sector_stack(levels, heights):
     return sewn_solid(faces, "the stack")
 
 
-def _counter_clockwise(wire):
+def counter_clockwise(wire):
     """True when the closed wire runs counter-clockwise about +Z (shoelace)."""
     pts = wire.discretize(Number=max(64, 8 * len(wire.Edges)))
     return sum(a.x * b.y - b.x * a.y for a, b in zip(pts, pts[1:] + pts[:1])) > 0
