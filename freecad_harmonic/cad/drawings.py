@@ -368,13 +368,18 @@ def wait_for_views(pages, timeout=HLR_WAIT):
     thread whose result is attached by a Qt signal, so without an event loop (headless)
     a view stays empty: a Qt core application is made when there is none, and events
     are processed until every part view has edges or ``timeout`` s have passed."""
+    import locale
     import time
 
     try:
         from PySide import QtCore
     except ImportError:
         from PySide2 import QtCore
-    app = QtCore.QCoreApplication.instance() or QtCore.QCoreApplication([])
+    app = QtCore.QCoreApplication.instance()
+    if app is None:  # Qt's start sets the C locale: the process's own is given back (text files stay UTF-8)
+        saved = locale.setlocale(locale.LC_ALL)
+        app = QtCore.QCoreApplication([])
+        locale.setlocale(locale.LC_ALL, saved)
     views = [v for page in pages for v in page.Views if v.isDerivedFrom("TechDraw::DrawViewPart")]
     end = time.monotonic() + timeout
     while any(not v.getVisibleEdges() for v in views) and time.monotonic() < end:

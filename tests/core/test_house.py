@@ -50,7 +50,7 @@ def _imports(modules):
     for module, path in modules.items():
         package = module if path.endswith("__init__.py") else module.rsplit(".", 1)[0]
         inner, outer = set(), set()
-        for node in ast.walk(ast.parse(open(path).read())):
+        for node in ast.walk(ast.parse(open(path, encoding="utf-8").read())):
             if isinstance(node, ast.ImportFrom):
                 if node.level:
                     parts = package.split(".")

@@ -29,7 +29,7 @@ def session(tmp_path_factory):
     env = dict(os.environ, HOME=str(home), FH_GUI_OUT=str(out), QTWEBENGINE_DISABLE_SANDBOX="1")
     proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24", "freecad",
                            os.path.join(HERE, "gui_session.py")], env=env, capture_output=True, text=True,
-                          timeout=600)
+                          encoding="utf-8", errors="replace", timeout=600)
     path = out / "session.json"
     assert path.exists(), proc.stdout[-3000:] + proc.stderr[-3000:]
     report = json.loads(path.read_text())
