@@ -18,11 +18,13 @@ made (the flexspline round, the wave generator out), its toothed end as one face
 (no sector seams), and the edges of that face near +Y for the detail. Scales are the
 preferred drawing scales (ISO 5455: 1, 2, 5 x 10^k and their reductions).
 """
+import collections
 import datetime
 import math
 import os
 
 import FreeCAD as App
+import Part
 import TechDraw
 
 from ..core.version import VERSION
@@ -54,13 +56,9 @@ def nice_scale(size, space):
     """The largest preferred scale (1, 2, 5 x 10^k) at which ``size`` fits ``space``."""
     if size <= 0:
         return 1.0
-    best = 10.0 ** math.floor(math.log10(space / size)) / 10
-    for exponent in range(math.floor(math.log10(space / size)) - 1, math.floor(math.log10(space / size)) + 2):
-        for mantissa in (1.0, 2.0, 5.0):
-            scale = mantissa * 10.0 ** exponent
-            if size * scale <= space * (1 + 1e-12):
-                best = max(best, scale)
-    return best
+    k = math.floor(math.log10(space / size))  # 10^k fits (k + 1 too, for log10's rounding)
+    scales = (m * 10.0 ** e for e in (k - 1, k, k + 1) for m in (1.0, 2.0, 5.0))
+    return max((s for s in scales if size * s <= space * (1 + 1e-12)), default=10.0 ** (k - 1))
 
 
 def scale_text(scale):
@@ -87,24 +85,12 @@ def end_outline(solid):
     """The toothed end of a solid as one planar face (its outer and inner wires): of
     the planar end faces at the lower and the upper end, those with more edges (a
     cup's or hat's tooth end), their sector seams (edges two of them share) left out."""
-    import Part
-
     box = solid.BoundBox
     best = []
     for z in (box.ZMin, box.ZMax):
-        faces = [f for f in solid.Faces if isinstance(f.Surface, Part.Plane) and f.BoundBox.ZLength < 1e-9
-                 and abs(f.BoundBox.ZMin - z) < 1e-9]
-        count = {}
-        for face in faces:
-            for edge in face.Edges:
-                count[edge.hashCode()] = count.get(edge.hashCode(), 0) + 1
-        edges, seen = [], set()
-        for face in faces:
-            for edge in face.Edges:
-                key = edge.hashCode()
-                if count[key] == 1 and key not in seen:
-                    seen.add(key)
-                    edges.append(edge)
+        all_edges = [edge for face in shapes.faces_at(solid, z) for edge in face.Edges]
+        count = collections.Counter(edge.hashCode() for edge in all_edges)
+        edges = [edge for edge in all_edges if count[edge.hashCode()] == 1]  # a seam is shared by two
         if len(edges) > len(best):
             best = edges
     # the largest wire outside, counter-clockwise, the others holes, clockwise: a face on
@@ -133,8 +119,6 @@ def detail_anchor(design, part):
 
 def near(edges, centre, radius):
     """The edges within ``radius`` of ``centre``."""
-    import Part
-
     point = Part.Vertex(centre)
     return [e for e in edges if e.BoundBox.isInside(centre) or e.distToShape(point)[0] <= radius]
 
@@ -165,8 +149,6 @@ class DrawingOutline(Stateless):
     @staticmethod
     def build(obj):
         """Give the outline its shape (and Length) from the drive."""
-        import Part
-
         drive = obj.Drive
         if obj.Base is None:
             solid = part_solid(drive, obj.Part)
@@ -192,7 +174,6 @@ PARAM_UNITS = {"mm": ("mm", "mm"), "deg": ("deg", "°"), "m": (None, "x module")
 
 def _form_rows(drive):
     """(label, expression) of the tooth form's parameters (the form chosen now)."""
-
     rows = []
     for name, param, _, path in design_properties():
         if path[0] == "tooth" and path[1] == drive.ToothForm:

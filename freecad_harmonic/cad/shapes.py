@@ -233,6 +233,12 @@ def arc_through(a, mid, b, radius):
     return Part.Arc(on(a), on(mid), on(b))
 
 
+def faces_at(shape, z):
+    """The planar faces of a shape that lie in the plane at height z (its end faces)."""
+    return [f for f in shape.Faces if isinstance(f.Surface, Part.Plane)
+            and abs(f.BoundBox.ZMax - z) <= 1e-9 and abs(f.BoundBox.ZMin - z) <= 1e-9]
+
+
 def section_area(shape, z=0.0, order=16):
     """Area (mm^2) of a prism's cross-section at height z: Green's theorem
     A = 1/2 sum over the end faces' boundaries of the integral of (x dy - y dx),
@@ -246,10 +252,7 @@ def section_area(shape, z=0.0, order=16):
 
     xg, wg = np.polynomial.legendre.leggauss(order)
     total = 0.0
-    for face in shape.Faces:
-        if not isinstance(face.Surface, Part.Plane) or abs(face.BoundBox.ZMax - z) > 1e-9 \
-                or abs(face.BoundBox.ZMin - z) > 1e-9:
-            continue
+    for face in faces_at(shape, z):
         loops = sorted((abs(_loop_green(w, xg, wg)) for w in face.Wires), reverse=True)
         total += loops[0] - sum(loops[1:])  # the outer boundary encloses the holes
     return total / 2
