@@ -22,22 +22,13 @@ import FreeCAD as App
 import Part
 
 from ..core import bodydims, coning
+from ..core.flexspline import tooth_ring_levels
 from ..core.kinematics import wave_generator
 from . import bodies, shapes
 
 #: the body dimensions and their rules are core facts (core.bodydims), named here too
 PROPORTIONS, Dims, Dimensions, dimensions = (bodydims.PROPORTIONS, bodydims.Dims, bodydims.Dimensions,
                                              bodydims.dimensions)
-
-
-def _levels(design, result, rows):
-    """(zeta, omega*, tooth outline) of the tooth ring's levels: the engine's sections
-    with their own outlines (profile shift, thickness change: coning.section_outline)
-    when it computed them, else the ring's two ends on the coning law."""
-    if rows:
-        return [(r["z"], r["omega_star"], coning.section_outline(result.outline, r)) for r in rows]
-    z = np.array([design.length - design.face_width, design.length])
-    return [(float(zi), float(w), result.outline) for zi, w in zip(z, coning.omega_at(design, z))]
 
 
 def _wg(design, omega):
@@ -102,7 +93,7 @@ def flexspline_body(design, result, rows, tooth_curve, progress=0.0, deformed=Tr
     wall = dims.wall_thickness
     r_i, r_o = design.r_m + bore, design.r_m + bore + wall
     t_d = dims.diaphragm_thickness
-    stations = _levels(design, result, rows)
+    stations = tooth_ring_levels(design, result, rows)
     zetas = [zeta for zeta, _, _ in stations]
     levels = [_level(design, zeta, omega, outline, tooth_curve, bore, wall, deformed, progress)
               for zeta, omega, outline in stations]

@@ -15,6 +15,7 @@ import os
 
 from ..core import bodydims, interrupts, rims
 from ..core.errors import DesignError
+from ..core.flexspline import output_turn
 from . import freecad_path
 
 #: CAD-only keys of the design file: the circular spline's outer diameter and the
@@ -46,7 +47,8 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
     staging = outputs.Staging(out, list(inputs) + [data.get("tooth", {}).get("file")])
     App = freecad_path.ensure()
     from . import bodies
-    from .feature import make_harmonic_drive, properties_from_design
+    from .feature import make_harmonic_drive
+    from .schema import properties_from_design
 
     doc = App.newDocument("HarmonicDrive")
     try:
@@ -116,7 +118,7 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
         if asm is not None:
             kind = "Assembly with joints" if asm.TypeId.startswith("Assembly") else "App::Part (no joints: FreeCAD 0.20)"
             print(f"assembly: {kind}; the flexspline turns -(Z_R - Z_F)/Z_F = "
-                  f"{-(result.design.z_circular - result.design.z_flex) / result.design.z_flex:.6g} x the "
+                  f"{-output_turn(result.design, 1.0):.6g} x the "
                   f"wave generator's turn")
         print("wrote " + ", ".join(os.path.basename(p) for p in written) + f" in {staging.out}")
     finally:
@@ -234,7 +236,8 @@ def stress(data, cad=None, settings=None, out="out", progress=None, inputs=()):
     staging = outputs.Staging(out, list(inputs) + [data.get("tooth", {}).get("file")])
     App = freecad_path.ensure()
     from . import fem
-    from .feature import make_harmonic_drive, properties_from_design
+    from .feature import make_harmonic_drive
+    from .schema import properties_from_design
 
     fem.requirements()  # a missing program is one line before anything is built
     doc = App.newDocument("HarmonicDriveStress")

@@ -21,6 +21,7 @@ import FreeCAD as App
 import Part
 
 from ..core import coning
+from ..core import flexspline
 from ..core.flexspline import place_points, tooth_poses
 from ..core.kinematics import wave_generator
 from .shapes import bspline
@@ -140,17 +141,13 @@ def check(circular_spline, design, result, rows, tooth_curve, angle_deg, win=Non
     ``angle_deg``. ``rows``: the engine's sections (figures["sections"]) or None;
     ``tooth_curve(outline)`` the fitted tooth B-spline (cached by the caller);
     ``win``: :func:`windows` of the solid, when the caller checks several angles."""
-    progress = np.radians(angle_deg) * design.z_circular / design.z_flex
+    progress = flexspline.progress(design, angle_deg)
     win = win or windows(circular_spline, 0.005 * design.module)
     width = circular_spline.BoundBox.ZLength
-    if rows:
-        levels = [(r["z"] - (design.length - design.face_width), r["omega_star"],
-                   coning.section_outline(result.outline, r)) for r in rows]
-    elif design.body_type in coning.CONED:
-        zs = np.array([design.length - design.face_width, design.length])
-        levels = [(float(z - zs[0]), float(w), result.outline) for z, w in zip(zs, coning.omega_at(design, zs))]
-    else:
-        levels = [(0.0, design.omega_star, result.outline)]
+    rear = design.length - design.face_width  # z of the levels from the ring's rear end
+    levels = [(zeta - rear, omega, outline) for zeta, omega, outline in flexspline.tooth_ring_levels(design, result, rows)]
+    if not rows and design.body_type not in coning.CONED:
+        levels = levels[:1]  # a ring: the same section all along its width
     out, best = [], (0.0, None, 0.0)
     for z, omega, outline in levels:
         curve = tooth_curve(outline)

@@ -8,12 +8,46 @@ the same kinematics as the envelope: with phi_k = phi' + j pi, phi' in [-pi/2, p
 its radius rho(phi') and its axis theta_k + mu(phi'). At s = 0 the major axis faces
 circular-spline tooth space 0; the major axis itself sits at (Z_F / Z_R) s.
 Undeformed, tooth k is at angle 2 pi k / Z_F on the circle r_m.
+
+The wave generator's angle (deg, clockwise from +Y, as the feature's
+WaveGeneratorAngle) gives the progress s = angle Z_R / Z_F (:func:`progress`): its major
+axis at (Z_F / Z_R) s is then at that angle. With the circular spline fixed, the
+flexspline has then turned by angle (Z_R - Z_F) / Z_F (:func:`output_turn`, right hand
+about +Z): tooth 0 sits at -s (Z_R - Z_F) / Z_R clockwise.
 """
+import math
 from collections import namedtuple
 
 import numpy as np
 
+from . import coning
+
 Placed = namedtuple("Placed", "rho theta psi")
+
+
+def progress(design, angle_deg):
+    """Wave-generator progress s (rad) with the major axis at ``angle_deg`` (deg,
+    clockwise from +Y): s = angle Z_R / Z_F (the axis sits at (Z_F / Z_R) s)."""
+    return math.radians(angle_deg) * design.z_circular / design.z_flex
+
+
+def output_turn(design, angle_deg):
+    """Right-hand turn (deg) of the flexspline about +Z, circular spline fixed, with
+    the major axis at ``angle_deg`` (deg, clockwise from +Y, a right-hand turn of
+    -angle): angle (Z_R - Z_F) / Z_F, i.e. -(right-hand input) (Z_R - Z_F) / Z_F."""
+    return angle_deg * (design.z_circular - design.z_flex) / design.z_flex
+
+
+def tooth_ring_levels(design, result, rows=None):
+    """(zeta mm from the diaphragm, omega*, tooth outline) of the tooth ring's levels,
+    rear to open end: the engine's sections (``rows``: figures["sections"]) with their
+    own outlines (profile shift, thickness change: coning.section_outline) when it
+    computed them, else the ring's two ends (zeta = L - b and L) on the coning law
+    omega*(zeta) (a ring: both omega*, the same outline)."""
+    if rows:
+        return [(r["z"], r["omega_star"], coning.section_outline(result.outline, r)) for r in rows]
+    z = np.array([design.length - design.face_width, design.length])
+    return [(float(zi), float(w), result.outline) for zi, w in zip(z, coning.omega_at(design, z))]
 
 
 def tooth_poses(design, wg, progress=0.0, deformed=True, shift=0.0):

@@ -10,6 +10,7 @@ import numpy as np
 from ..core import coning
 from ..core.fitting import evaluate
 from ..core.flexspline import neutral_offset_curve, place_points, tooth_poses
+from ..core.flexspline import progress as flexspline_progress
 from ..core.kinematics import ROLLING, rolling_elements, wave_generator
 
 #: points per tooth outline in the picture (the solid bodies keep the exact curve)
@@ -60,7 +61,7 @@ class Geometry:
         """(tooth ring points (4 Z_F P, 3), tube points or None): the rings outer z=0,
         inner z=0, outer z=b, inner z=b; then per tube level inner and outer."""
         d = self.design
-        progress = np.radians(angle_deg) * d.z_circular / d.z_flex
+        progress = flexspline_progress(d, angle_deg)
         rings = []
         for z, zeta in self.levels:
             ds, wg = self._wg(zeta)
@@ -89,7 +90,7 @@ class Geometry:
         generator as the bodies are): each its circle at its two ends (rollers over the
         face width, discs over one half each)."""
         d = self.design
-        progress = np.radians(angle_deg) * d.z_circular / d.z_flex
+        progress = flexspline_progress(d, angle_deg)
         ds, wg = self._wg(self.levels[1][1])
         t = np.linspace(0, 2 * np.pi, ROUND_POINTS, endpoint=False)
         out = []

@@ -8,7 +8,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from ..core import coning, load, ratings
+from ..core import coning, flexspline, load, ratings
 
 ARCSEC = 180 * 3600 / math.pi
 
@@ -44,7 +44,7 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
     d = result.design
     curves = coning.working_curves(result)
     sections = coning.load_sections(result)
-    progress = math.radians(psi_deg) * d.z_circular / d.z_flex
+    progress = flexspline.progress(d, psi_deg)
     mesh = ratings.mesh_of(result, progress, settings, outer_diameter)
     material = mesh.material  # the stress settings' E and nu (steel unless the design file says)
     curve = load.torque_curve(d, result.outline, curves, torques, progress, sections, material)
