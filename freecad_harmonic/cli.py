@@ -12,9 +12,9 @@ import warnings
 from .core import interrupts
 from .core.design import PARAMS, Design, DesignWarning, read_config
 from .core.errors import DesignError
-from .core.optimize import GOALS
+from .core.optimize import GOALS, MAXITER, POPSIZE, SEED
 from .core.study import DEFAULT_OMEGAS
-from .core.teeth import FORMS
+from .core.teeth import DEFAULT_FORM, FORMS
 from .core.verdict import THRESHOLDS
 from .painters import Painters
 
@@ -43,7 +43,7 @@ def _add_design_options(parser):
         extra = f"; {p.range_text()}"
         parser.add_argument("--" + p.key.replace("_", "-"), dest=p.key, type=kind, metavar="V",
                             choices=p.choices, help=f"{p.doc}{unit} (default {p.default}){extra}")
-    parser.add_argument("--tooth-form", choices=list(FORMS), help="flexspline tooth form (default double_arc)")
+    parser.add_argument("--tooth-form", choices=list(FORMS), help=f"flexspline tooth form (default {DEFAULT_FORM})")
     parser.add_argument("--tooth", action="append", default=[], metavar="KEY=VALUE",
                         help="a parameter of the tooth form (repeatable); see the list below")
     parser.add_argument("--tooth-points", metavar="FILE", help="custom tooth outline (.json, .csv or .dxf)")
@@ -546,9 +546,11 @@ def parser():
                      "many m (default: the threshold tip_clearance_min)")
     opt.add_argument("--min-depth", type=_finite, metavar="M", help="meshing depth >= this many m (default: the "
                      "threshold depth_min x tooth height)")
-    opt.add_argument("--popsize", type=_whole, default=10, metavar="K", help="population = K x variables (default 10)")
-    opt.add_argument("--generations", type=_whole, default=20, metavar="G", help="at most G generations (default 20)")
-    opt.add_argument("--seed", type=_seed, default=1, help="random seed, 0 to 2^32 - 1 (default 1)")
+    opt.add_argument("--popsize", type=_whole, default=POPSIZE, metavar="K",
+                     help=f"population = K x variables (default {POPSIZE})")
+    opt.add_argument("--generations", type=_whole, default=MAXITER, metavar="G",
+                     help=f"at most G generations (default {MAXITER})")
+    opt.add_argument("--seed", type=_seed, default=SEED, help=f"random seed, 0 to 2^32 - 1 (default {SEED})")
     opt.add_argument("--no-polish", action="store_true", help="skip the local polish")
     _add_runner_options(opt)
     opt.set_defaults(func=cmd_optimize)

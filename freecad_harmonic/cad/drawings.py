@@ -29,7 +29,7 @@ import TechDraw
 
 from ..core.version import VERSION
 from . import shapes
-from .feature import design_properties
+from .schema import design_properties
 from .persistence import Stateless
 
 #: the sheet: the project's own A3 template (the same on FreeCAD 0.20 and 1.0, whose

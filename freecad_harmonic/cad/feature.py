@@ -1,8 +1,7 @@
 """The parametric ``HarmonicDrive`` feature (Part::FeaturePython).
 
-Its properties are generated from the engine's parameter tables (one source for the
-JSON keys, the command line and FreeCAD): lengths as App::PropertyLength, angles as
-App::PropertyAngle, choices as enumerations. Recompute: engine (cached on the design)
+Its properties are those of :mod:`.schema` (one table, generated from the engine's
+parameters for the design keys). Recompute: engine (cached on the design)
 -> fitted B-splines built from poles, knots and degree -> the child sketch of one
 tooth space -> the circular-spline solid. Results are read-only outputs.
 
@@ -18,53 +17,13 @@ import os
 import FreeCAD as App
 import Part
 
-from ..core import Design, DesignError, bodydims, load, pancake, ratings, rims, run_design
-from ..core.design import PARAMS, face_width
+from ..core import Design, DesignError, bodydims, flexspline, load, pancake, ratings, rims, run_design
+from ..core.design import face_width
+from ..core.flexspline import output_turn
 from ..core.kinematics import CAMS, ROLLING, wave_generator
 from ..core.thinring import ANGLED
-from ..core.teeth import FORMS
-from . import bodies, flexbody, hooks, interference, shapes
-
-GROUP = {"module": "Gear", "z_flex": "Gear", "z_circular": "Gear", "omega_star": "Gear",
-         "wave_generator": "Gear", "neutral_offset": "Gear", "face_width": "Body",
-         "body_type": "Flexspline body", "body_length": "Flexspline body", "sections": "Coning",
-         "generating_section": "Coning", "relief": "Coning", "neutral_layer": "Gear",
-         "rim_thickness": "Flexspline body", "wall_thickness": "Flexspline body", "bearing_thickness": "Gear",
-         "contact_angle": "Gear"}
-FORM_NAMES = {"double_arc": "DoubleArc", "tri_arc": "TriArc", "involute": "Involute", "s_tooth": "STooth",
-              "custom": "Custom"}
-OUTPUTS = [
-    # property, type, figure key, doc
-    ("MeshingDepth", "App::PropertyLength", "meshing_depth", "meshing depth at the major axis"),
-    ("RootClearanceMajor", "App::PropertyLength", "root_clearance_major",
-     "root clearance at the major axis: circular-spline root above the flexspline tip"),
-    ("TipClearanceMinor", "App::PropertyLength", "tip_clearance_minor", "tip clearance at the minor axis"),
-    ("MinClearance", "App::PropertyDistance", "min_clearance",
-     "true smallest clearance between the final curves and the flexspline tooth at any wave-generator angle"),
-    ("MeshingOutGap", "App::PropertyLength", "max_meshing_out_gap", "largest gap during meshing-out"),
-    ("FitDeviation", "App::PropertyLength", "fit_max_deviation", "largest deviation of the fitted flank"),
-    ("ProfileToleranceApplied", "App::PropertyLength", ("workshop", "profile_tolerance"),
-     "profile tolerance of the teeth the workshop figures hold (ProfileTolerance, or ISO 1328-1 at AccuracyGrade)"),
-]
-#: the pins dimensions (core.pins): property, type, (part, key), doc; 0 where no pin fits
-PIN_OUTPUTS = [
-    ("PinsCircularSpline", "App::PropertyLength", ("circular_spline", "dimension"),
-     "dimension between two pins of the circular spline"),
-    ("PinDiameterCircularSpline", "App::PropertyLength", ("circular_spline", "pin_diameter"),
-     "pin diameter of PinsCircularSpline (touching the working flanks' middle)"),
-    ("PinsFlexspline", "App::PropertyLength", ("flexspline", "dimension"),
-     "dimension over two pins of the undeformed flexspline"),
-    ("PinDiameterFlexspline", "App::PropertyLength", ("flexspline", "pin_diameter"),
-     "pin diameter of PinsFlexspline (touching the working flanks' middle)"),
-    ("GaugePinsCircularSpline", "App::PropertyLength", ("circular_spline", "standard", "dimension"),
-     "dimension between two gauge pins of the circular spline (the ideal pin rounded to 0.01 mm)"),
-    ("GaugePinDiameterCircularSpline", "App::PropertyLength", ("circular_spline", "standard", "pin_diameter"),
-     "gauge pin diameter of GaugePinsCircularSpline"),
-    ("GaugePinsFlexspline", "App::PropertyLength", ("flexspline", "standard", "dimension"),
-     "dimension over two gauge pins of the undeformed flexspline (the ideal pin rounded to 0.01 mm)"),
-    ("GaugePinDiameterFlexspline", "App::PropertyLength", ("flexspline", "standard", "pin_diameter"),
-     "gauge pin diameter of GaugePinsFlexspline"),
-]
+from . import bodies, flexbody, hooks, interference, schema, shapes
+from .schema import BODY_DIMENSIONS, BODY_FRAMES, LOAD_OUTPUTS, LOAD_TORQUE, OUTPUTS, PIN_OUTPUTS, value
 
 
 def _pin_figure(pins, path):
@@ -76,75 +35,8 @@ def _pin_figure(pins, path):
     return float(value) if value is not None else 0.0
 
 
-#: the load figures (core.ratings) at the feature's LoadTorque: property, type, doc
-LOAD_OUTPUTS = [
-    ("RatedTorque", "App::PropertyFloat", "rated torque (N m): the largest torque that keeps every limit"),
-    ("RatedTorqueLimit", "App::PropertyString", "the limit that sets the rated torque"),
-    ("RatchetingTorque", "App::PropertyFloat",
-     "ratcheting torque (N m, upper bound: the wave generator rigid radially)"),
-    ("TorsionalStiffness", "App::PropertyFloat", "mesh stiffness between 9 and 30 N m (N m/rad)"),
-    ("LoadedPairs", "App::PropertyInteger", "tooth pairs carrying load at LoadTorque"),
-    ("MaxToothForce", "App::PropertyFloat", "largest tooth-pair force at LoadTorque (N)"),
-    ("MaxContactPressure", "App::PropertyFloat", "largest Hertz contact pressure at LoadTorque (MPa)"),
-    ("ToothForces", "App::PropertyFloatList",
-     "force of every flexspline tooth pair at LoadTorque (N), tooth 0 at the major axis, clockwise"),
-]
-#: the default LoadTorque of a drive (N m)
-LOAD_TORQUE = 30.0
 #: design keys a ring body's engine result does not depend on (edits recompute only the solids)
 RING_INDEPENDENT = ("face_width", "body_length", "relief")
-#: CAD-only dimensions of the cup and hat bodies (flexbody.PROPORTIONS; 0 = the proportion)
-BODY_DIMENSIONS = [("DiaphragmThickness", "App::PropertyLength", "diaphragm_thickness",
-                    "diaphragm (cup) or flange (hat) thickness"),
-                   ("HubDiameter", "App::PropertyLength", "hub_diameter", "cup: hub outer diameter"),
-                   ("HubLength", "App::PropertyLength", "hub_length", "cup: hub boss length outside the diaphragm"),
-                   ("BoreDiameter", "App::PropertyLength", "bore_diameter", "cup: hub bore diameter"),
-                   ("FlangeDiameter", "App::PropertyLength", "flange_diameter", "hat: flange outer diameter"),
-                   ("BoltDiameter", "App::PropertyLength", "bolt_diameter", "bolt hole diameter"),
-                   ("Bolts", "App::PropertyInteger", "bolts", "bolt holes on the bolt circle")]
-
-
-#: the frames the bodies can be built in (feature property BodyFrames)
-BODY_FRAMES = ("circular spline", "own")
-
-
-def output_turn(design, wave_generator_angle):
-    """Right-hand turn (deg) of the flexspline about +Z with the circular spline fixed,
-    for WaveGeneratorAngle (deg, clockwise from +Y: a right-hand turn of -angle):
-    +angle (Z_R - Z_F) / Z_F, i.e. -(right-hand input) (Z_R - Z_F) / Z_F
-    (core.flexspline: tooth 0 sits at -s (Z_R - Z_F) / Z_R clockwise, s = angle Z_R / Z_F)."""
-    return wave_generator_angle * (design.z_circular - design.z_flex) / design.z_flex
-
-
-def camel(key):
-    return "".join(part[:1].upper() + part[1:] for part in key.split("_"))
-
-
-def _ftype(param):
-    if param.choices:
-        return "App::PropertyEnumeration"
-    if param.kind is int:
-        return "App::PropertyInteger"
-    if param.unit == "mm":
-        return "App::PropertyLength"
-    if param.unit == "deg":
-        return "App::PropertyAngle"
-    return "App::PropertyFloat"
-
-
-def design_properties():
-    """(property name, param, group, json path) for every engine parameter."""
-    out = [(camel(p.key), p, GROUP.get(p.key, "Engine"), (p.key,)) for p in PARAMS]
-    for form, module in FORMS.items():
-        for p in module.PARAMS:
-            out.append((FORM_NAMES[form] + camel(p.key), p, "Tooth", ("tooth", form, p.key)))
-    return out
-
-
-def value(obj, name):
-    """A property's plain value (mm and deg for quantities)."""
-    v = getattr(obj, name)
-    return v.Value if hasattr(v, "Value") else v
 
 
 def built_width(obj, design):
@@ -152,9 +44,6 @@ def built_width(obj, design):
     type's proportion (core.design.face_width; the engine result may be cached from
     another face width, which does not change the mesh of a ring)."""
     return face_width(design.body_type, design.module, design.z_flex, value(obj, "FaceWidth"))
-
-
-
 
 
 class HarmonicDrive:
@@ -166,127 +55,25 @@ class HarmonicDrive:
 
     # ---- properties ---------------------------------------------------------------
     def _ensure_properties(self, obj):
-        """Add what is missing (idempotent): old files gain new properties on restore."""
-        have = set(obj.PropertiesList)
-        if "AttacherType" not in have and hasattr(obj, "addExtension"):
+        """Add what is missing (idempotent, cad.schema): old files gain new properties
+        on restore."""
+        if "AttacherType" not in obj.PropertiesList and hasattr(obj, "addExtension"):
             try:
                 obj.addExtension("Part::AttachExtensionPython")
             except Exception:  # already attached or not available on this build
                 pass
-        for name, p, group, _ in design_properties():
-            if name in have:
-                if p.choices and list(obj.getEnumerationsOfProperty(name) or []) != list(p.choices):
-                    keep = getattr(obj, name)  # an older file's list of choices: the new ones, the value kept
-                    setattr(obj, name, list(p.choices))
-                    setattr(obj, name, keep)
-                continue
-            obj.addProperty(_ftype(p), name, group, f"{p.doc} ({p.range_text()})")
-            if p.choices:
-                setattr(obj, name, list(p.choices))
-            setattr(obj, name, p.default)
-        if "NeutralLayer" not in have and "Module" in have:
+        added = schema.ensure(obj)
+        if "NeutralLayer" in added and "Module" not in added:
             # a file from before the neutral layer came from the body: its e was NeutralOffset,
             # and so it stays (the verdict says how far the body's own neutral layer lies)
             obj.NeutralLayer = "offset"
-        if "ToothForm" not in have:
-            obj.addProperty("App::PropertyEnumeration", "ToothForm", "Tooth", "flexspline tooth form")
-            obj.ToothForm = list(FORMS)
-            obj.ToothForm = "double_arc"
-        extra = [("CustomPoints", "App::PropertyFile", "Tooth", "custom tooth outline (.csv, .json or .dxf, mm)"),
-                 ("CustomPointList", "App::PropertyVectorList", "Tooth",
-                  "custom tooth outline as points (mm, pitch frame; z ignored): used instead of CustomPoints "
-                  "when not empty (a design file's inline points)"),
-                 ("CustomMirror", "App::PropertyBool", "Tooth",
-                  "the custom points are one half of a symmetric tooth (tooth axis to root land)"),
-                 ("CustomSketch", "App::PropertyLink", "Tooth",
-                  "sketch of the flexspline tooth (its XY = the pitch frame: origin on the pitch "
-                  "circle, +Y along the tooth axis); used instead of CustomPoints when set"),
-                 ("OuterDiameter", "App::PropertyLength", "Body", "outer diameter of the circular spline"),
-                 ("ToothSpaceSketch", "App::PropertyString", "Body",
-                  "name of the sketch of one tooth space (follows this feature)"),
-                 ("Status", "App::PropertyString", "Results", "last recompute: ok or the error"),
-                 ("SketchSignature", "App::PropertyString", "Body",
-                  "fingerprint of the generated sketch as last written (edits to it are reported)"),
-                 ("Verdict", "App::PropertyString", "Results",
-                  "good / warnings / fails: the findings against the default thresholds (README)"),
-                 ("Findings", "App::PropertyStringList", "Results",
-                  "each finding: the figure, its value and the threshold it was held to"),
-                 ("TeethInContact", "App::PropertyFloat", "Results",
-                  "tooth pairs in contact (weaker flank, both waves)"),
-                 ("ShowFlexspline", "App::PropertyBool", "Bodies", "build the flexspline body"),
-                 ("FlexsplineDeformed", "App::PropertyBool", "Bodies",
-                  "flexspline deformed by the wave generator (else round, as made)"),
-                 ("ShowWaveGenerator", "App::PropertyBool", "Bodies", "build the wave generator body"),
-                 ("WaveGeneratorAngle", "App::PropertyAngle", "Bodies",
-                  "angle of the wave generator's major axis, clockwise from +Y"),
-                 ("FlexsplineBody", "App::PropertyString", "Bodies", "name of the flexspline body"),
-                 ("CheckInterference", "App::PropertyBool", "Interference",
-                  "on recompute, intersect the flexspline teeth with the circular-spline solid at three "
-                  "wave-generator angles (WaveGeneratorAngle, + half a pitch, + 45 deg)"),
-                 ("InterferenceVolume", "App::PropertyFloat", "Interference",
-                  "largest volume (mm^3) shared by the flexspline teeth and the circular spline at the checked angles"),
-                 ("InterferenceAt", "App::PropertyString", "Interference",
-                  "where and at which wave-generator angle the largest shared volume lies, or 'none'"),
-                 ("CircularSplineVolume", "App::PropertyFloat", "Results",
-                  "circular-spline volume (mm^3): section area by Gauss-Legendre on every knot span x face "
-                  "width (OCC's Shape.Volume integrates a face of many spans with a fixed rule)"),
-                 ("FlexsplineVolume", "App::PropertyFloat", "Results",
-                  "flexspline volume (mm^3), ring body: the same exact rule; cup or hat: OCC's"),
-                 ("WaveGeneratorBody", "App::PropertyString", "Bodies", "name of the wave generator body"),
-                 ("DynamicSplineBody", "App::PropertyString", "Bodies",
-                  "name of the dynamic spline body (Drive pancake: Z_D = Z_F teeth beside the circular spline, "
-                  "turning with the flexspline)"),
-                 ("BodyFrames", "App::PropertyEnumeration", "Bodies",
-                  "frame of the flexspline and wave-generator bodies: 'circular spline' (placed as they run, "
-                  "the default) or 'own' (each in its own frame, its turn left to an assembly's joint: "
-                  "see cad.assembly)")]
-        for name, ftype, group, doc in extra:
-            if name not in have:
-                obj.addProperty(ftype, name, group, doc)
-        for name, ftype, key, doc in BODY_DIMENSIONS:
-            if name not in have:
-                obj.addProperty(ftype, name, "Flexspline body", f"{doc} (0: the proportion in the README)")
-        if "FlexsplineDeformed" not in have:
-            obj.FlexsplineDeformed = True
-        if "BodyFrames" not in have:
-            obj.BodyFrames = list(BODY_FRAMES)
-            obj.BodyFrames = BODY_FRAMES[0]
-        if "OuterDiameter" not in have:
-            obj.OuterDiameter = 0.0
-        if "TipClearanceMajor" in have:  # files before 0.2 named the root clearance so
+        if "TipClearanceMajor" in obj.PropertiesList:  # files before 0.2 named the root clearance so
             obj.removeProperty("TipClearanceMajor")
-        for name, ftype, _, doc in OUTPUTS + PIN_OUTPUTS:
-            if name not in have:
-                obj.addProperty(ftype, name, "Results", doc)
-        if "LoadTorque" not in have:
-            obj.addProperty("App::PropertyFloat", "LoadTorque", "Load",
-                            "torque on the flexspline (N m) of the load figures and the tooth colours")
-            obj.LoadTorque = LOAD_TORQUE
-        for name, ftype, doc in LOAD_OUTPUTS:
-            if name not in have:
-                obj.addProperty(ftype, name, "Load", doc)
-        obj.setEditorMode("SketchSignature", 2)
-        for name in [o[0] for o in OUTPUTS + PIN_OUTPUTS] + ["Status", "Verdict", "Findings", "TeethInContact",
-                                                 "ToothSpaceSketch", "FlexsplineBody", "WaveGeneratorBody",
-                                                 "DynamicSplineBody",
-                                                 "InterferenceVolume", "InterferenceAt", "CircularSplineVolume",
-                                                 "FlexsplineVolume"] + [o[0] for o in LOAD_OUTPUTS]:
-            obj.setEditorMode(name, 1)
-            _output(obj, name)
-        self._show_form_properties(obj)
-
-    def _show_form_properties(self, obj):
-        have = set(obj.PropertiesList)  # a file being restored has not all of them yet
-        for name, _, _, path in design_properties():
-            if path[0] == "tooth" and name in have:
-                obj.setEditorMode(name, 0 if path[1] == obj.ToothForm else 2)
-        for name in ("CustomPoints", "CustomSketch", "CustomPointList", "CustomMirror"):
-            if name in obj.PropertiesList:
-                obj.setEditorMode(name, 0 if obj.ToothForm == "custom" else 2)
+        schema.show_form_properties(obj)
 
     def onChanged(self, obj, prop):
         if prop == "ToothForm" and "CustomPoints" in obj.PropertiesList:
-            self._show_form_properties(obj)
+            schema.show_form_properties(obj)
         if prop == "Placement":  # sketch and bodies follow the drive without a recompute
             for child in (body(obj, "FlexsplineBody"), body(obj, "WaveGeneratorBody"),
                           body(obj, "DynamicSplineBody"), body(obj, "ToothSpaceSketch")):
@@ -312,26 +99,8 @@ class HarmonicDrive:
 
     # ---- recompute ----------------------------------------------------------------
     def design_dict(self, obj):
-        data = {}
-        form = obj.ToothForm
-        tooth = {"form": form}
-        for name, _, _, path in design_properties():
-            if path[0] == "tooth":
-                if path[1] == form:
-                    tooth[path[2]] = float(value(obj, name))
-            else:
-                data[path[0]] = value(obj, name)
-        if form == "custom":
-            if getattr(obj, "CustomSketch", None) is not None:
-                tooth["points"] = sketch_points(obj.CustomSketch)
-            elif getattr(obj, "CustomPointList", None):
-                tooth["points"] = [[v.x, v.y] for v in obj.CustomPointList]
-                if getattr(obj, "CustomMirror", False):
-                    tooth["mirror"] = True
-            else:
-                tooth["file"] = obj.CustomPoints
-        data["tooth"] = tooth
-        return data
+        """The drive's design dict (cad.schema.design_dict)."""
+        return schema.design_dict(obj, sketch_points)
 
     @staticmethod
     def body_design(obj, result):
@@ -418,9 +187,8 @@ class HarmonicDrive:
 
     @staticmethod
     def progress(obj, design):
-        """Wave-generator progress s (rad) for the major axis at WaveGeneratorAngle:
-        the major axis sits at (Z_F / Z_R) s (see core.flexspline)."""
-        return math.radians(value(obj, "WaveGeneratorAngle")) * design.z_circular / design.z_flex
+        """Wave-generator progress s (rad) at WaveGeneratorAngle (core.flexspline.progress)."""
+        return flexspline.progress(design, value(obj, "WaveGeneratorAngle"))
 
     def tooth_curve(self, result):
         """B-spline of the flexspline tooth (cached with the engine result)."""
@@ -586,14 +354,6 @@ def _file_stamp(data):
         return hashlib.sha256(fh.read()).hexdigest()
 
 
-def _output(obj, name):
-    try:
-        obj.setPropertyStatus(name, "Output")
-        obj.setPropertyStatus(name, "NoModify")  # results do not mark the document modified
-    except Exception:  # older FreeCAD without property status
-        pass
-
-
 def sketch_points(sketch, spacing=2e-3):
     """The sketch's open wire as ordered points (mm, sketch XY), one every ``spacing``
     mm at most along curves; straight edges keep their end points only."""
@@ -713,32 +473,6 @@ def update_sketch(obj, result):
     sketch.recompute()
     obj.SketchSignature = sketch_signature(sketch)
     return note
-
-
-def properties_from_design(data, cad=None):
-    """FreeCAD property values for a design dict (the inverse of HarmonicDrive.design_dict);
-    ``cad`` holds the CAD-only keys (outer_diameter and the cup and hat dimensions)."""
-    cad = cad or {}
-    props = {}
-    tooth = data.get("tooth", {})
-    form = tooth.get("form", "double_arc")
-    props["ToothForm"] = form
-    for name, _, _, path in design_properties():
-        if path[0] == "tooth":
-            if path[1] == form and path[2] in tooth:
-                props[name] = tooth[path[2]]
-        elif path[0] in data:
-            props[name] = data[path[0]]
-    if form == "custom" and "file" in tooth:
-        props["CustomPoints"] = tooth["file"]
-    elif form == "custom" and "points" in tooth:  # inline points: the document carries them
-        props["CustomPointList"] = [App.Vector(float(x), float(y), 0.0) for x, y in tooth["points"]]
-        if "mirror" in tooth:
-            props["CustomMirror"] = bool(tooth["mirror"])
-    for key in ("outer_diameter",) + tuple(flexbody.PROPORTIONS):
-        if key in cad:
-            props[camel(key)] = int(cad[key]) if key == "bolts" else float(cad[key])
-    return props
 
 
 def make_harmonic_drive(doc=None, name="HarmonicDrive", **properties):

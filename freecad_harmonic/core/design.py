@@ -17,7 +17,7 @@ import numpy as np
 from . import inputs, kinematics, neutral
 from .errors import DesignError, DesignWarning  # noqa: F401  (DesignWarning is part of this API)
 from .params import Param, check_all
-from .teeth import FORMS, SAMPLING, ToothContext, build_outline, custom
+from .teeth import DEFAULT_FORM, FORMS, SAMPLING, ToothContext, build_outline, custom
 
 #: custom outlines of more points than this are simplified within SIMPLIFY m (the
 #: engine's penetration limit is 2.5e-4 m: the simplification moves a flank by a
@@ -52,36 +52,36 @@ MAX_CELLS = 25_000_000
 
 
 PARAMS = [
-    Param("module", 0.2, "mm", "module m", low=0.05, high=50.0),
-    Param("z_flex", 200, "1", "flexspline tooth count Z_F", kind=int, low=20, high=100000),
+    Param("module", 0.2, "mm", "module m", low=0.05, high=50.0, group="Gear"),
+    Param("z_flex", 200, "1", "flexspline tooth count Z_F", kind=int, low=20, high=100000, group="Gear"),
     Param("z_circular", 202, "1", "circular-spline tooth count Z_R (Z_R - Z_F: positive multiple of 2)",
-          kind=int, low=22, high=100002),
+          kind=int, low=22, high=100002, group="Gear"),
     Param("omega_star", 1.0, "1", "radial deformation coefficient omega* = w0 / m", low=0.0,
-          low_open=True, high=3.0),
+          low_open=True, high=3.0, group="Gear"),
     Param("wave_generator", "ellipse", "", "what deforms the flexspline, as the neutral curve it gives; ellipse: "
           "an ideal elliptical neutral layer; cosine: linear thin-ring theory, w0 cos 2 phi; cam: an elliptical cam "
           "with a flexible bearing (the neutral layer is the cam offset by the bearing and half the wall); "
           "cam_polynomial: the same on a 3-4-5 polynomial cam; two_rollers, four_rollers (at +-contact_angle), "
           "disc (the ring on two discs over +-contact_angle): thin-ring theory", kind=str,
-          choices=("ellipse", "cosine", "cam", "cam_polynomial", "two_rollers", "four_rollers", "disc")),
+          choices=("ellipse", "cosine", "cam", "cam_polynomial", "two_rollers", "four_rollers", "disc"), group="Gear"),
     Param("drive", "standard", "", "standard: the circular spline (Z_R) fixed, the flexspline the output; pancake: "
           "a ring flexspline between two circular splines, the fixed one (Z_R) and the dynamic one (Z_D = Z_F) that "
           "turns with the flexspline as the output", kind=str, choices=("standard", "pancake")),
     Param("bearing_thickness", 0.0, "mm", "radial thickness t_b of the wave generator's flexible bearing (inner "
           "ring, balls, outer ring; 0: 0.05 d, d = m Z_F): with a cam it sets the cam, and it is the bearing of "
-          "the wave-generator body", low=0.0, high=5000.0),
+          "the wave-generator body", low=0.0, high=5000.0, group="Gear"),
     Param("contact_angle", 30.0, "deg", "four_rollers: the rollers at +-contact_angle from the major axis; disc: "
-          "half the arc over which the flexspline lies on each disc", low=5.0, high=40.0),
+          "half the arc over which the flexspline lies on each disc", low=5.0, high=40.0, group="Gear"),
     Param("neutral_layer", "body", "", "where the flexspline bends; body: the middle of the wall that bends, "
           "from the body (ring: the rim under the tooth roots, e = h_r + s / 2; cup or hat: the tube wall, "
           "e = h_r + s - t / 2); offset: e = neutral_offset, the rim made to match", kind=str,
-          choices=("body", "offset")),
+          choices=("body", "offset"), group="Gear"),
     Param("neutral_offset", 0.0, "mm", "e: neutral layer to flexspline pitch circle (used with neutral_layer "
-          "offset)", low=0.0, high=50.0),
+          "offset)", low=0.0, high=50.0, group="Gear"),
     Param("rim_thickness", 0.0, "mm", "rim s under the flexspline tooth roots (0: 0.01 m Z_F, or with "
-          "neutral_layer offset the rim whose neutral layer is e)", low=0.0, high=5000.0),
+          "neutral_layer offset the rim whose neutral layer is e)", low=0.0, high=5000.0, group="Flexspline body"),
     Param("wall_thickness", 0.0, "mm", "cup or hat tube wall thickness t, its bore flush with the rim's "
-          "(0: 0.008 d, d = m Z_F)", low=0.0, high=5000.0),
+          "(0: 0.008 d, d = m Z_F)", low=0.0, high=5000.0, group="Flexspline body"),
     Param("steps", 181, "1", "sampled wave-generator positions over phi = -90..90 deg (each ray's maximum is "
           "then refined over continuous phi)", kind=int, low=31, high=200001),
     Param("rays", 2048, "1", "polar samples of the envelope over one circular-spline pitch (the fit takes every "
@@ -100,19 +100,19 @@ PARAMS = [
     Param("extraction", "polar", "", "envelope extraction (cartesian: the classic max-Y per X, for comparison)",
           kind=str, choices=("polar", "cartesian")),
     Param("face_width", 0.0, "mm", "face width b of the teeth (axial length of the tooth ring; 0: 0.25 d for a "
-          "ring, 0.1 d for a cup or hat, d = m Z_F)", low=0.0, high=5000.0),
+          "ring, 0.1 d for a cup or hat, d = m Z_F)", low=0.0, high=5000.0, group="Body"),
     Param("body_type", "ring", "", "flexspline body type; ring: the tooth ring on its rim, deformed the same "
           "along the face width; cup or hat: a wall closed by a diaphragm, the deformation grows along the face "
-          "width (coning)", kind=str, choices=("ring", "cup", "hat")),
+          "width (coning)", kind=str, choices=("ring", "cup", "hat"), group="Flexspline body"),
     Param("body_length", 0.0, "mm", "body length L from the diaphragm to the open end (cup or hat; 0: 0.8 d, "
-          "d = m Z_F)", low=0.0, high=50000.0),
+          "d = m Z_F)", low=0.0, high=50000.0, group="Flexspline body"),
     Param("sections", 1, "1", "sections across the face width at which the mesh is computed (cup or hat: "
-          "3 or more show the coning: rear, middle, front)", kind=int, low=1, high=41),
+          "3 or more show the coning: rear, middle, front)", kind=int, low=1, high=41, group="Coning"),
     Param("relief", "profile", "", "longitudinal form of the flexspline tooth of a cup or hat (profile: at "
           "each section the profile shift and thickness change, either sign, that give it the most tooth pairs "
           "in contact without penetrating; sections: each section thinned just enough to clear; linear: thinned "
           "by c |z - z_g| / b; none: refuse a section that interferes)", kind=str,
-          choices=("profile", "sections", "linear", "none")),
+          choices=("profile", "sections", "linear", "none"), group="Coning"),
     Param("profile_tolerance", 0.0, "mm", "profile tolerance of the teeth the clearance and the load-sharing "
           "pairs are judged against (0: ISO 1328-1 f_f_alpha of accuracy_grade)", low=0.0, high=1.0),
     Param("accuracy_grade", 5, "1", "ISO 1328-1 accuracy grade Q of the profile tolerance", kind=int, low=1,
@@ -122,7 +122,7 @@ PARAMS = [
     Param("generating_section", -1, "1", "the section whose envelope cuts the circular spline (0 = rear, "
           "sections - 1 = front; -1: found by the engine: with relief profile the first from the front whose "
           "shaped sections share the contact evenly, with the thinning laws the first that no other section penetrates)",
-          kind=int, low=-1, high=40),
+          kind=int, low=-1, high=40, group="Coning"),
 ]
 
 
@@ -135,7 +135,7 @@ def face_width(body_type, module, z_flex, given=0.0):
 _Fields = make_dataclass(
     "_Fields",
     [(p.key, p.kind, field(default=p.default)) for p in PARAMS]
-    + [("tooth", dict, field(default_factory=lambda: {"form": "double_arc"}))],
+    + [("tooth", dict, field(default_factory=lambda: {"form": DEFAULT_FORM}))],
     namespace={"__post_init__": lambda self: None},  # so that __init__ calls Design's
     frozen=True)
 
@@ -152,7 +152,7 @@ class Design(_Fields):
         if not isinstance(data, dict):
             raise DesignError("design", "the design must be a JSON object")
         data = dict(data)
-        tooth = data.pop("tooth", {"form": "double_arc"})
+        tooth = data.pop("tooth", {"form": DEFAULT_FORM})
         if "neutral_offset" in data and "neutral_layer" not in data:
             data["neutral_layer"] = "offset"  # an e given is an e meant
         return cls(**check_all(PARAMS, data, ""), tooth=tooth)
@@ -393,7 +393,7 @@ def _check_tooth(tooth, tol):
     if not isinstance(tooth, dict):
         raise DesignError("tooth", "must be an object like {\"form\": \"double_arc\"}")
     tooth = dict(tooth)
-    form = tooth.pop("form", "double_arc")
+    form = tooth.pop("form", DEFAULT_FORM)
     if not isinstance(form, str) or form not in FORMS:
         raise DesignError("tooth.form", f"{form!r} is not allowed: one of " + ", ".join(repr(f) for f in FORMS))
     if form == "custom":

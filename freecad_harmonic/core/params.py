@@ -24,6 +24,8 @@ class Param:
     low_open: bool = False
     high_open: bool = False
     choices: tuple = None
+    #: the group of the FreeCAD property (cad.schema): where the key is shown
+    group: str = "Engine"
 
     def label(self):
         """A short label in words with its unit, from the doc: parentheses and "/ m"

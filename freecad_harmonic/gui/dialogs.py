@@ -2,12 +2,10 @@
 animation, and the exports."""
 import os
 
-import numpy as np
-import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
-from ..cad import feature
+from ..cad import feature, schema
 from ..core import study
 from ..report import files, plots, profile_export
 from .plotwidget import PlotWidget
@@ -301,14 +299,7 @@ class OptimizeDialog(QtGui.QDialog):
         """The best design onto the drive, one undo step, then one recompute."""
         if self.best is None:
             return False
-        props = feature.properties_from_design(self.best.best)
-        doc = self.obj.Document
-        doc.openTransaction("Apply optimised tooth")
-        for name, value in props.items():
-            if feature.value(self.obj, name) != value:
-                setattr(self.obj, name, value)
-        doc.commitTransaction()
-        doc.recompute()
+        schema.apply(self.obj, schema.properties_from_design(self.best.best), "Apply optimised tooth")
         return True
 
 
@@ -325,7 +316,7 @@ class MeshingAnimation(QtGui.QDialog):
     def __init__(self, obj, parent=None):
         super().__init__(parent or Gui.getMainWindow())
         from pivy import coin
-        from ..cad import bodies, flexbody
+        from ..cad import bodies
         from . import meshing_scene as scene
 
         self.obj = obj

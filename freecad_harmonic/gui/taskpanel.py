@@ -8,8 +8,9 @@ import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
-from ..cad.feature import design_properties, properties_from_design
-from ..cad.feature import value as property_value
+from ..cad import schema
+from ..cad.schema import design_properties
+from ..cad.schema import value as property_value
 from ..core import Design, DesignError, run_design
 from ..core.teeth import FORMS
 from ..report import plots
@@ -186,15 +187,7 @@ class HarmonicDriveTaskPanel:
     def accept(self):
         if not self.refresh():
             return False  # a bad value is never applied; the panel stays open
-        props = properties_from_design(self.design_dict())
-        doc = self.obj.Document
-        doc.openTransaction("Edit harmonic drive")
-        for name, value in props.items():
-            current = property_value(self.obj, name)
-            if current != value:
-                setattr(self.obj, name, value)
-        doc.commitTransaction()
-        doc.recompute()
+        schema.apply(self.obj, schema.properties_from_design(self.design_dict()), "Edit harmonic drive")
         Gui.ActiveDocument.resetEdit()
         Gui.Control.closeDialog()
         return True

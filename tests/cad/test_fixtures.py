@@ -40,7 +40,7 @@ def test_fixture_opens_and_recomputes(meta_path, tmp_path):
         fresh = App.newDocument("fresh")
         try:
             from freecad_harmonic.cad import make_harmonic_drive
-            from freecad_harmonic.cad.feature import design_properties
+            from freecad_harmonic.cad.schema import design_properties
             saved = {name: getattr(obj, name) for name, *_ in design_properties()}  # as the file holds them
             saved.update(ToothForm=obj.ToothForm, FaceWidth=obj.FaceWidth)
             ref = make_harmonic_drive(fresh, **saved)

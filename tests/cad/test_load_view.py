@@ -12,7 +12,7 @@ from .conftest import freecad
 App = freecad()
 
 from freecad_harmonic.core import coning, load
-from freecad_harmonic.cad import feature, loadview
+from freecad_harmonic.cad import loadview, schema
 
 
 def test_load_properties_balance_the_torque_and_are_outputs(drive, doc):
@@ -26,7 +26,7 @@ def test_load_properties_balance_the_torque_and_are_outputs(drive, doc):
     assert drive.MaxToothForce == pytest.approx(forces.max()) and drive.LoadedPairs == int((forces > 0).sum())
     assert 0 < drive.RatedTorque <= drive.RatchetingTorque / 2 + 1e-9
     assert drive.RatedTorqueLimit in ("ratcheting", "buckling", "fatigue", "contact")
-    for name, *_ in feature.LOAD_OUTPUTS:
+    for name, *_ in schema.LOAD_OUTPUTS:
         assert drive.getEditorMode(name) == ["ReadOnly"]
     before = drive.MaxToothForce
     drive.LoadTorque = 2 * drive.LoadTorque

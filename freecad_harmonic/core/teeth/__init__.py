@@ -26,6 +26,8 @@ FORMS = {
     "s_tooth": s_tooth,
     "custom": custom,
 }
+#: the tooth form of a design that names none
+DEFAULT_FORM = "double_arc"
 
 #: what a tooth form needs to know of the design (lengths in mm); tol: the chord
 #: error allowed where a smooth curve is sampled (SAMPLING m)
