@@ -36,13 +36,9 @@ import numpy as np
 import FreeCAD as App
 import Part
 
-from ..core import stress
-from ..core.errors import DesignError
+from ..core import calculix, stress
+from ..core.errors import Cancelled, DesignError  # noqa: F401  (fem.Cancelled: the GUI catches it)
 from . import bodies, freecad_path, programs, shapes
-
-
-class Cancelled(Exception):
-    """The user cancelled the analysis."""
 
 
 #: what is missing, and how to get it (Debian names)
@@ -155,21 +151,7 @@ def mesh(section, geometry, design, settings, workdir, gmsh, poll=None):
     grading = "0.6, 1"
     if stress.coned(design, settings):  # the whole face width: as fine at both ends
         first, n, grading = n, 2 * n, "0.5, 1"
-    geo = f"""// Flexspline cross-section swept along half the face width (freecad-harmonic)
-SetFactory("OpenCASCADE");
-Merge "section.brep";
-General.NumThreads = {os.cpu_count() or 1};
-Mesh.MeshSizeMax = {float(h)!r};
-Mesh.MeshSizeMin = {float(h) / 8!r};
-Mesh.MeshSizeFromCurvature = 16;
-Mesh.ElementOrder = 2;
-Mesh.SecondOrderLinear = 1;
-Extrude {{0, 0, {float(geometry.half_width)!r}}} {{ Surface{{:}}; Layers{{ {{{first}, {n - first}}}, {{{grading}}} }}; }}
-Physical Volume("Flexspline") = Volume{{:}};
-Mesh 3;
-Mesh.Format = 2;
-Save "mesh.unv";
-"""
+    geo = calculix.gmsh_sweep(h, geometry.half_width, first, n, grading, os.cpu_count() or 1)
     with open(os.path.join(workdir, "mesh.geo"), "w") as f:
         f.write(geo)
     _run([gmsh, "mesh.geo", "-0"], workdir, "gmsh", poll)
@@ -261,65 +243,6 @@ def _boundary(femmesh, geometry, design, quarter, holds="bore", cone=False):
     return model, step, ids, xyz
 
 
-def _inject(path, model, step):
-    """Put the wave generator's lines into FreeCAD's CalculiX input: the node set and
-    transform before the step, the boundary lines at the step's end."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    first_step = next(i for i, line in enumerate(lines) if line.upper().startswith("*STEP"))
-    end_step = max(i for i, line in enumerate(lines) if line.upper().startswith("*END STEP"))
-    lines = lines[:first_step] + model + lines[first_step:end_step] + step + lines[end_step:]
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
-
-
-def read_frd_stress(path):
-    """Nodal stresses of CalculiX's .frd (ASCII): node ids (n,) and tensors (n, 6) in
-    the order xx, yy, zz, xy, yz, zx (MPa). Read here with numpy, column by column,
-    because only the figures need them (FreeCAD's importer builds its result object
-    beside)."""
-    ids, rows = [], []
-    with open(path) as f:
-        inside = False
-        for line in f:
-            if line.startswith(" -4  STRESS"):
-                inside = True
-                continue
-            if inside:
-                if line.startswith(" -3"):
-                    break
-                if line.startswith(" -1"):
-                    ids.append(int(line[3:13]))
-                    rows.append([float(line[13 + 12 * k:25 + 12 * k]) for k in range(6)])
-    if not ids:
-        raise DesignError("stress", "CalculiX wrote no stresses")
-    return np.array(ids), np.array(rows)
-
-
-def mid_plane_triangles(inp_path, ids, xyz, z=0.0):
-    """Corner-node triangles (indices into ``ids``) of the tetrahedra's faces that lie
-    in the plane at height z, read from the C3D10 elements of the CalculiX input."""
-    rows = []
-    with open(inp_path) as f:
-        inside = False
-        for line in f:
-            if line.startswith("*"):
-                inside = line.upper().startswith("*ELEMENT") and "C3D10" in line.upper()
-                continue
-            if inside and line.strip():
-                rows.append([int(v) for v in line.split(",")[1:5]])
-    index = np.full(int(ids.max()) + 1, -1)
-    index[ids] = np.arange(len(ids))
-    corners = index[np.array(rows)]
-    on = np.abs(xyz[corners, 2] - z) <= 1e-9 * max(1.0, float(np.abs(xyz[:, 2]).max()))
-    tri = []
-    for drop in range(4):  # the face opposite corner `drop`
-        keep = [k for k in range(4) if k != drop]
-        sel = on[:, keep].all(axis=1)
-        tri.append(corners[sel][:, keep])
-    return np.vstack(tri)
-
-
 def analyse(doc, design, result, curve, settings, workdir, progress=None, cancelled=None):
     """Build, mesh and solve the flexspline stress analysis in ``doc``; returns
     (analysis object, figures dict, arrays) where arrays holds the nodal points and
@@ -389,7 +312,7 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         if not fea.inp_file_name:
             raise DesignError("stress", "FreeCAD's CalculiX writer wrote no input")
         model_lines, step_lines, ids, xyz = _boundary(femmesh, geometry, design, quarter, settings.holds, cone)
-        _inject(fea.inp_file_name, model_lines, step_lines)
+        calculix.inject(fea.inp_file_name, model_lines, step_lines)
         timings["input"] = time.perf_counter() - t0
         stage(0.4, "solving (CalculiX)")
         t0 = time.perf_counter()
@@ -400,14 +323,14 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         stage(0.85, "reading the results")
         t0 = time.perf_counter()
         frd = os.path.splitext(fea.inp_file_name)[0] + ".frd"
-        node_ids, tensor = read_frd_stress(frd)
+        node_ids, tensor = calculix.read_frd_stress(frd)
         index = np.minimum(np.searchsorted(ids, node_ids), len(ids) - 1)  # ids are sorted
         if not np.array_equal(ids[index], node_ids):
             raise DesignError("stress", "CalculiX's results name nodes the mesh does not have")
         points = xyz[index]
         figures = stress.summarize(design, settings, geometry, points, tensor)
         slice_z = geometry.half_width if cone else 0.0  # a cup's open end, else the middle
-        triangles = mid_plane_triangles(fea.inp_file_name, node_ids, points, slice_z)
+        triangles = calculix.mid_plane_triangles(fea.inp_file_name, node_ids, points, slice_z)
         fea.load_results()
         timings["results"] = time.perf_counter() - t0
         timings["total"] = time.perf_counter() - start

@@ -19,6 +19,11 @@ class DesignWarning(UserWarning):
     use it (a trimmed outline); printed as one line."""
 
 
+class Cancelled(Exception):
+    """The user cancelled the work (a study's ``cancel()`` returned True, or the stress
+    analysis's Cancel); the one class the runner, the FEM and the GUI share."""
+
+
 class Refusal(DesignError):
     """A valid design the engine will not vouch for; ``finding`` says which kind:
 

@@ -47,9 +47,7 @@ from scipy.spatial import cKDTree
 from .clearance import flanks, placed
 from .errors import DesignError
 from .kinematics import wave_generator
-
-#: steel: Young's modulus (N/mm^2), Poisson's ratio
-STEEL = (210000.0, 0.3)
+from .material import STEEL  # (E N/mm^2, nu) of the default material
 
 Pairs = namedtuple("Pairs", "phi gap arm alpha height radial kappa width section",
                    defaults=(None, None, None, None))

@@ -14,11 +14,7 @@ import sys
 import time
 from contextlib import contextmanager, nullcontext
 
-from .errors import DesignError
-
-
-class Cancelled(Exception):
-    """The user cancelled the work (``cancel()`` returned True)."""
+from .errors import Cancelled, DesignError  # noqa: F401  (Cancelled: callers import it from here too)
 
 
 def cores():

@@ -33,34 +33,14 @@ and the safety factor is Goodman's
 with sigma_f the fatigue limit in fully reversed bending and sigma_u the ultimate
 tensile strength (a compressive mean is not credited).
 """
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields, make_dataclass
 
 import numpy as np
 
 from .errors import DesignError
-from .params import Param
 from . import coning
 from .kinematics import wave_generator
-
-#: steel by default: a quenched and tempered alloy steel of the 42CrMo4 / 40CrNiMoA
-#: kind used for flexsplines (typical handbook values; change them for your steel)
-PARAMS = (
-    Param("youngs_modulus", 210000.0, "MPa", "Young's modulus E of the flexspline material",
-          low=1000.0, high=1.0e6),
-    Param("poisson_ratio", 0.3, "1", "Poisson's ratio nu of the flexspline material", low=0.0, high=0.5,
-          high_open=True),
-    Param("fatigue_limit", 480.0, "MPa", "fatigue limit sigma_f in fully reversed bending", low=1.0, high=1.0e4),
-    Param("ultimate_strength", 1000.0, "MPa", "ultimate tensile strength sigma_u", low=1.0, high=1.0e4),
-    Param("model", "toothed", "", "stress model: toothed ring, or plain ring (no teeth, for the thin-ring check)",
-          kind=str, choices=("toothed", "plain")),
-    Param("mesh", "default", "", "mesh: default, or coarse (a quick preview)", kind=str,
-          choices=("default", "coarse")),
-    Param("wall", 0.0, "mm", "wall thickness t of the plain ring (0: the rim below the tooth roots)", low=0.0),
-    Param("ring_width", 0.0, "mm", "face width of the plain ring (0: its wall thickness, a curved bar)", low=0.0),
-    Param("support", "auto", "", "where the wave generator holds the bore: the whole bore surface (the "
-          "bearing), its middle line (a ring free to bend anticlastically), auto: bore for the toothed "
-          "ring, middle line for the plain ring", kind=str, choices=("auto", "bore", "midline")),
-)
+from .material import PARAMS  # the stress settings table: one source of the keys and defaults
 PARAM = {p.key: p for p in PARAMS}
 
 #: element sizes per mesh, in multiples of m and of the wall thickness t (the smaller
@@ -71,17 +51,12 @@ MESHES = {
 }
 
 
-@dataclass(frozen=True)
-class StressSettings:
-    youngs_modulus: float = 210000.0
-    poisson_ratio: float = 0.3
-    fatigue_limit: float = 480.0
-    ultimate_strength: float = 1000.0
-    model: str = "toothed"
-    mesh: str = "default"
-    wall: float = 0.0
-    ring_width: float = 0.0
-    support: str = "auto"
+_Fields = make_dataclass("_StressFields", [(p.key, p.kind, field(default=p.default)) for p in PARAMS], frozen=True)
+
+
+class StressSettings(_Fields):
+    """The checked stress settings: one field per key of :data:`PARAMS` (core.material),
+    with its default; :meth:`from_dict` checks a design file's "stress" object."""
 
     @property
     def holds(self):

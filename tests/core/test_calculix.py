@@ -1,0 +1,61 @@
+"""The FEM's text without FreeCAD (core.calculix): the Gmsh script carries its sizes
+and layers, the wave generator's lines land before the first step and at the end of
+the last, the .frd reader reads fixed columns (negative numbers touching), and the
+mid-plane triangles of two tetrahedra are the faces that lie in the plane."""
+import numpy as np
+import pytest
+
+from freecad_harmonic.core import calculix
+from freecad_harmonic.core.errors import Cancelled, DesignError
+from freecad_harmonic.core.runner import Cancelled as RunnerCancelled
+
+
+def test_one_cancelled_class():
+    assert RunnerCancelled is Cancelled
+
+
+def test_the_gmsh_script_holds_its_sizes_and_layers():
+    text = calculix.gmsh_sweep(0.05, 2.5, 3, 6, "0.6, 1", threads=2)
+    assert "Mesh.MeshSizeMax = 0.05;" in text and "Mesh.MeshSizeMin = 0.00625;" in text
+    assert "Extrude {0, 0, 2.5} { Surface{:}; Layers{ {3, 3}, {0.6, 1} }; }" in text
+    assert "General.NumThreads = 2;" in text and text.rstrip().endswith('Save "mesh.unv";')
+
+
+def test_inject_puts_the_model_before_the_first_step_and_the_boundary_at_the_last_end(tmp_path):
+    path = tmp_path / "job.inp"
+    path.write_text("*NODE\n1, 0, 0, 0\n*STEP\n*STATIC\n*END STEP\n*STEP\n*STATIC\n*End Step\n")
+    calculix.inject(str(path), ["*NSET,NSET=BORE", "1"], ["*BOUNDARY", "1, 1, 1, 0.01"])
+    lines = path.read_text().splitlines()
+    assert lines.index("*NSET,NSET=BORE") < lines.index("*STEP")
+    assert lines[-3:] == ["*BOUNDARY", "1, 1, 1, 0.01", "*End Step"]
+
+
+def _frd_line(node, values):
+    return " -1" + f"{node:10d}" + "".join(f"{v:12.5E}" for v in values)
+
+
+def test_the_frd_reader_reads_fixed_columns(tmp_path):
+    rows = {7: [-1.5e2, 2.0, -3.25e-3, 4.0, -5.0, 6.0e1], 12: [1.0, -2.0, 3.0, -4.0, 5.0, -6.0]}
+    text = [" -4  DISP        4    1", _frd_line(7, [0, 0, 0, 0, 0, 0]), " -3",
+            " -4  STRESS      6    1"] + [_frd_line(n, v) for n, v in rows.items()] + [" -3"]
+    path = tmp_path / "job.frd"
+    path.write_text("\n".join(text) + "\n")
+    ids, tensor = calculix.read_frd_stress(str(path))
+    assert list(ids) == [7, 12]
+    assert tensor == pytest.approx(np.array(list(rows.values())), rel=1e-5)
+    path.write_text(" -4  DISP        4    1\n -3\n")
+    with pytest.raises(DesignError, match="no stresses"):
+        calculix.read_frd_stress(str(path))
+
+
+def test_mid_plane_triangles_are_the_faces_in_the_plane(tmp_path):
+    # one tetrahedron has its face 1-2-3 in z = 0; the other touches the plane along
+    # its edge 1-2 only (one corner above, one below): no face of it is in the plane
+    xyz = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1], [1, 1, -1]], float)
+    ids = np.array([1, 2, 3, 4, 5, 6])
+    mids = ", ".join(["9"] * 6)
+    path = tmp_path / "job.inp"
+    path.write_text(f"*NODE\n1, 0, 0, 0\n*ELEMENT, TYPE=C3D10, ELSET=E\n1, 1, 2, 3, 4, {mids}\n"
+                    f"2, 1, 2, 5, 6, {mids}\n*STEP\n")
+    tri = calculix.mid_plane_triangles(str(path), ids, xyz, z=0.0)
+    assert sorted(map(sorted, tri.tolist())) == [[0, 1, 2]]
