@@ -159,26 +159,6 @@ def sector_prism(sectors, width):
     return sewn_solid(faces, "the prism")
 
 
-def sector_stack(levels, heights):
-    """Solid through sections of the same structure at rising heights: ``levels[j]``
-    is a list of sectors as for :func:`sector_prism` (same number of sectors and of
-    curves in each), drawn in the XY plane and lifted to z = heights[j]; consecutive
-    levels are joined by ruled faces, curve by curve (the section varies linearly
-    between levels), the first and last levels are closed by their sector faces."""
-    faces = []
-    flip = None
-    for j, (level, z) in enumerate(zip(levels, heights)):
-        if j in (0, len(levels) - 1):
-            for outer, inner in level:
-                cap, flip = _cap(lifted(outer, z), lifted(inner, z), z, flip)
-                faces.append(cap)
-        if j:
-            for (o0, i0), (o1, i1) in zip(levels[j - 1], level):
-                for c0, c1 in zip(lifted(o0 + i0, heights[j - 1]), lifted(o1 + i1, z)):
-                    faces.append(Part.makeRuledSurface(c0, c1))
-    return sewn_solid(faces, "the stack")
-
-
 def counter_clockwise(wire):
     """True when the closed wire runs counter-clockwise about +Z (shoelace)."""
     pts = wire.discretize(Number=max(64, 8 * len(wire.Edges)))

@@ -107,12 +107,6 @@ def relief(design, z, z_gen, coefficient):
     return coefficient * abs(z - z_gen) / design.face_width
 
 
-def relief_at(z_sections, deltas, z):
-    """The relief (mm) at axial position z between sections: piecewise linear through
-    the sections' (z_i, delta_i), constant beyond the end sections."""
-    return float(np.interp(z, z_sections, deltas))
-
-
 def modified(outline, shift=0.0, thickness=0.0):
     """The tooth outline of a section: moved ``shift`` mm along the tooth axis (+:
     outward, a profile shift) and thickened by ``thickness`` mm along its normals

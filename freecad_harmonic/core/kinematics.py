@@ -390,13 +390,7 @@ class TabulatedPose:
         phi = np.linspace(-np.pi / 2 - 0.05, np.pi / 2 + 0.05, nodes)
         pose = wg.pose(phi)
         self._spline = CubicSpline(phi, np.column_stack([pose.rho, pose.gamma, pose.psi, pose.phi1]))
-        self._slope = self._spline.derivative()
 
     def pose(self, phi):
         v = self._spline(phi)
         return Pose(v[..., 0], v[..., 1], v[..., 2], v[..., 3])
-
-    def rates(self, phi):
-        """(drho, dgamma, dpsi) / dphi."""
-        v = self._slope(phi)
-        return v[..., 0], v[..., 1], v[..., 2]

@@ -13,7 +13,6 @@ Nothing of the engine's envelope, fit or check is used here: the kinematics are 
 wave-generator poses, the distances come from dense polylines of the STEP edges.
 """
 import math
-import os
 
 import numpy as np
 import pytest

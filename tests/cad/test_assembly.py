@@ -1,7 +1,6 @@
 """The drive as an assembly (FreeCAD 1.0: Assembly workbench with joints; 0.20: an
 App::Part). Output angles are compared with the ratio computed here from the tooth
 counts; the flexspline in the assembly must sit where the drive itself puts it."""
-import math
 
 import numpy as np
 import pytest

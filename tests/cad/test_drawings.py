@@ -1,4 +1,4 @@
-"""TechDraw pages (cad.drawings): the README's drawings command builds them, the saved
+"""TechDraw pages (cad.drawings): the drawings command of docs/engine.md builds them, the saved
 document reopens with them, every view has edges, the outlines are the parts' real
 sections, and an edit of the drive reaches the gear data table."""
 import math
@@ -45,13 +45,13 @@ def test_nice_scale_is_the_largest_preferred_scale_that_fits(size, space, expect
 
 
 def test_the_readmes_drawings_command_makes_pages_that_reopen_and_follow_the_drive(tmp_path):
-    """The README's drawings line: drive.FCStd holds the circular-spline and flexspline
-    pages; reopened, every part view has visible edges; the outline faces are the
+    """The drawings line of docs/engine.md (the README's contents lead there):
+    drive.FCStd holds the circular-spline and flexspline pages; reopened, every part view has visible edges; the outline faces are the
     parts' sections (area x length = the solid's volume, one outer and one inner wire,
     no sector seams); the detail holds the teeth near +Y only; the table shows the
     drive's module, tooth counts and gauge pins dimension, and after a backlash edit
     the new pins dimension."""
-    text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    text = open(os.path.join(ROOT, "docs", "engine.md"), encoding="utf-8").read()
     line = next(l for l in text.splitlines() if " build " in l and "--drawings" in l)
     command = line.split()
     out = tmp_path / "drawings"

@@ -1,7 +1,6 @@
 """The Harmonic Drive feature in a headless FreeCAD: shape, sketch, cache, errors,
 persistence, expressions, undo, App::Part and App::Link."""
 import math
-import os
 
 import numpy as np
 import pytest

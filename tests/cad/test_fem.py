@@ -7,9 +7,7 @@ fully reversed bending, the analysis saved and reopened); missing programs for t
 one line that says how to install them.
 """
 import json
-import math
 import os
-import shutil
 import subprocess
 import sys
 

@@ -3,7 +3,6 @@
 bodies (valid single solids that survive a STEP round trip, dimensions from the
 stated proportions), and the interference check of a coned cup."""
 import math
-import os
 
 import numpy as np
 import pytest

@@ -197,7 +197,7 @@ def test_the_readmes_first_command_writes_what_it_says(tmp_path):
 
 
 def test_the_printable_example_builds_as_the_readme_says(tmp_path):
-    """docs/examples/printable.json through the README's own build line: the flexspline's
+    """docs/examples/printable.json through the build line of docs/examples.md: the flexspline's
     bore is the bearing's 90 mm outer ring, the cam's perimeter the 70 mm inner ring's
     (the bearing keeps its length on the cam), the built solids do not interfere and
     the circular spline's and flexspline's STL are closed meshes."""
@@ -211,7 +211,7 @@ def test_the_printable_example_builds_as_the_readme_says(tmp_path):
     assert 2 * (d.r_m + d.bore_offset) == pytest.approx(90.0, abs=1e-3)
     cam = 2 * math.pi * (d.r_m - (d.bearing - d.bore_offset))
     assert cam == pytest.approx(math.pi * 70.0, rel=1e-4)
-    text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    text = open(os.path.join(ROOT, "docs", "examples.md"), encoding="utf-8").read()
     line = next(l for l in text.splitlines() if "printable.json" in l and " build " in l)
     command = line.split()
     out = tmp_path / command[command.index("--out") + 1]

@@ -13,7 +13,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from freecad_harmonic.core import Design, DesignError, run_design
-from freecad_harmonic.core.design import DesignWarning
+from freecad_harmonic.core.design import PARAMS, DesignWarning
+from freecad_harmonic.core.errors import Refusal
 from freecad_harmonic.core.verify import PENETRATION
 
 from . import brute
@@ -52,7 +53,15 @@ def run_or_refuse(data):
         try:
             return run_design(Design.from_dict(data))
         except DesignError as exc:
+            # refused: in one line, for a reason the error names: a Refusal of a design
+            # the engine cannot vouch for (no mesh, interference, unverified curves), or
+            # an input of this design out of its range
             assert "\n" not in str(exc) and exc.parameter, str(exc)
+            if isinstance(exc, Refusal):
+                assert exc.finding in ("no_mesh", "interference", "unverified"), (exc.finding, str(exc))
+            else:
+                key = exc.parameter.split(".")[0]
+                assert key in data or key in {p.key for p in PARAMS}, str(exc)
             return None
 
 

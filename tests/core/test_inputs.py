@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 from freecad_harmonic.core import Design, DesignError
-from freecad_harmonic.core.teeth import readers
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SAMPLES = os.path.join(os.path.dirname(ROOT), "shared", "samples")

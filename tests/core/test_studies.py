@@ -291,10 +291,19 @@ def test_the_optimiser_gives_the_same_design_on_one_process_and_on_a_pool():
 
 def test_the_optimiser_respects_a_constraint():
     with Runner(workers=2) as r:
-        best = opt.optimize(_small(depth=1.45), r, popsize=4, maxiter=3, polish=False)
-    for x, j, row in best.candidates:
-        if j < opt.PENALTY:
-            assert row["figures"]["meshing_depth"] >= 1.45 * 0.2
+        problem = _small(depth=1.45)
+        best = opt.optimize(problem, r, popsize=4, maxiter=3, polish=False)
+    kept = [row for _, j, row in best.candidates if j < opt.PENALTY]
+    assert kept and opt.feasible(best)  # some candidates keep it: the check below is not empty
+    for _, j, row in best.candidates:
+        depth = row["figures"]["meshing_depth"] if row["figures"] is not None else None
+        if j < opt.PENALTY:  # penalised exactly when refused or below the constraint
+            assert depth >= 1.45 * 0.2
+        elif depth is not None:  # below the depth, or another constraint broken
+            others = problem.violations(row)["min_clearance"] + problem.violations(row)["tip_clearance"]
+            assert j > opt.PENALTY and (depth < 1.45 * 0.2 or others > 0)
+        else:
+            assert j == 2 * opt.PENALTY
 
 
 def test_the_optimiser_can_be_cancelled():
