@@ -27,9 +27,11 @@ def pictures(anim, drive, name, shot):
     view.fitAll()
     view.saveImage(os.path.join(shot, f"animation_{name}.png"), 1200, 900, "White")
     view.viewTop()
+    view.fitAll()  # the camera's distance and clipping planes hold the whole drive
     cam = view.getCameraNode()
     r = drive.Proxy.result(drive).design.r_m
-    cam.position.setValue(0, r, 200)
+    z = cam.position.getValue()[2]
+    cam.position.setValue(0, r, z)  # over the teeth at the major axis (+Y), seen from the open end
     cam.height.setValue(0.12 * r)
     view.redraw()
     QtGui.QApplication.processEvents()

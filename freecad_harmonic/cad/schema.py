@@ -121,7 +121,7 @@ LOAD_OUTPUTS = [
 RESULTS = [
     ("Status", "App::PropertyString", "Results", "last recompute: ok or the error"),
     ("Verdict", "App::PropertyString", "Results",
-     "good / warnings / fails: the findings against the default thresholds (README)"),
+     "good / warnings / fails: the findings against the default thresholds (docs/studies.md)"),
     ("Findings", "App::PropertyStringList", "Results",
      "each finding: the figure, its value and the threshold it was held to"),
     ("TeethInContact", "App::PropertyFloat", "Results", "tooth pairs in contact (weaker flank, both waves)"),
@@ -178,7 +178,7 @@ def rows():
            for name, p, group, _ in design_properties()]
     out.append(("ToothForm", "App::PropertyEnumeration", "Tooth", "flexspline tooth form", False))
     out += [row + (False,) for row in INPUTS]
-    out += [(name, ftype, "Flexspline body", f"{doc} (0: the proportion in the README)", False)
+    out += [(name, ftype, "Flexspline body", f"{doc} (0: the proportion in docs/freecad.md, Flexspline bodies)", False)
             for name, ftype, _, doc in BODY_DIMENSIONS]
     out += [row + (True,) for row in RESULTS]
     out += [(name, ftype, "Results", doc, True) for name, ftype, _, doc in OUTPUTS + PIN_OUTPUTS]

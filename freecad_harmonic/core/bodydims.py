@@ -18,7 +18,7 @@ from collections import namedtuple
 
 from .errors import DesignError
 
-#: default proportions (README, "Flexspline bodies"): fractions of d, counts as numbers
+#: default proportions (docs/freecad.md, "Flexspline bodies and coning"): fractions of d, counts as numbers
 PROPORTIONS = {
     "diaphragm_thickness": 0.02,  # t_d: diaphragm (cup) or flange (hat)
     "hub_diameter": 0.4,      # D_h (cup)

@@ -53,7 +53,7 @@ CONFORMAL = 10.0
 #: allowed Hertz pressure (MPa): ISO 6336-5 sigma_Hlim of a through-hardened alloy
 #: steel of about 300 HB, quality MQ (1.313 HB + 373)
 CONTACT_LIMIT = 767.0
-#: safety factors of the rated torque's limits (design choices, stated in the README)
+#: safety factors of the rated torque's limits (design choices, stated in docs/load.md)
 SAFETY = {"ratcheting": 2.0, "buckling": 2.0, "fatigue": 1.0}
 #: the torques (N mm) of the stiffness that studies and the optimiser compare: K2 of
 #: the load command's default curve (15 % and 50 % of 60 N m)

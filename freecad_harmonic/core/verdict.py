@@ -48,7 +48,7 @@ Findings (h = flexspline tooth height, m = module, Z_F = flexspline teeth):
   was given, or none fits: e below the tooth roots); the value is e - e_body.
 
 The default thresholds are this project's engineering choices, stated here and in
-the README with their reasons, not values from a standard; every one can be changed
+docs/studies.md with their reasons, not values from a standard; every one can be changed
 (``thresholds`` in the design JSON, ``--threshold KEY=VALUE``).
 """
 from collections import namedtuple
