@@ -213,34 +213,34 @@ def cmd_envelope(args):
     right = f["flanks"]["right"]
     print(f"design: {design.tooth['form']} tooth, m = {design.module:g} mm, Z_F = {design.z_flex}, "
           f"Z_R = {design.z_circular}, omega* = {design.omega_star:g}, {design.wave_generator} wave generator")
-    print(f"meshing depth {f['meshing_depth'] * 1e3:.1f} um; contact phi {right['contact_range_deg'][0]:.2f}.."
+    print(f"meshing depth {f['meshing_depth'] * 1e3:.1f} µm; contact phi {right['contact_range_deg'][0]:.2f}.."
           f"{right['contact_range_deg'][1]:.2f} deg, in contact over {f['contact_width_deg']:.2f} deg "
           f"({f['teeth_in_contact']:.2f} tooth pairs, weaker flank)")
-    print(f"checked: min clearance {f['min_clearance'] * 1e3:.3f} um at any wave-generator angle "
-          f"(phi = {f['min_clearance_phi_deg']:.2f} deg); flank within {f['fit_max_deviation'] * 1e3:.3f} um "
-          f"of its target (band +-{design.fit_tol / 2 * 1e3:.3g} um)")
+    print(f"checked: min clearance {f['min_clearance'] * 1e3:.3f} µm at any wave-generator angle "
+          f"(phi = {f['min_clearance_phi_deg']:.2f} deg); flank within {f['fit_max_deviation'] * 1e3:.3f} µm "
+          f"of its target (band +-{design.fit_tol / 2 * 1e3:.3g} µm)")
     pin = f["workshop"].get("pins")
     if pin:
         cs, fs = pin["circular_spline"], pin["flexspline"]
         print(f"pins: circular spline {cs['dimension']:.4f} mm between two pins of {cs['pin_diameter']:.4f} mm, "
               f"flexspline {fs['dimension']:.4f} mm over two pins of {fs['pin_diameter']:.4f} mm (undeformed); "
-              f"{cs['sensitivity']:.3g} and {fs['sensitivity']:.3g} um per um of profile offset")
+              f"{cs['sensitivity']:.3g} and {fs['sensitivity']:.3g} µm per µm of profile offset")
         gauge = [(name, part["standard"]) for name, part in (("circular spline", cs), ("flexspline", fs))]
         print("gauge pins: " + ", ".join(
             f"{name} {g['dimension']:.4f} mm with {g['pin_diameter']:.2f} mm pins" if g else f"{name}: no gauge pin seats"
             for name, g in gauge))
     for row in f.get("sections", []):
         print(f"  section {row['index']}: z = {row['z']:.3f} mm, omega* = {row['omega_star']:.4f}, "
-              f"min clearance {row['min_clearance'] * 1e3:.3f} um, meshing depth {row['meshing_depth'] * 1e3:.1f} um, "
+              f"min clearance {row['min_clearance'] * 1e3:.3f} µm, meshing depth {row['meshing_depth'] * 1e3:.1f} µm, "
               f"{row['teeth_in_contact']:.2f} tooth pairs ({row['pairs_within_1_tolerance']:.1f} within the "
-              f"tolerance), profile shift {row['shift'] * 1e3:+.3f} um, "
-              f"thickness {row['thickness'] * 1e3:+.3f} um"
+              f"tolerance), profile shift {row['shift'] * 1e3:+.3f} µm, "
+              f"thickness {row['thickness'] * 1e3:+.3f} µm"
               + (" (generating)" if row["generating"] else ""))
     dyn = f.get("dynamic_spline")
     if dyn:
         print(f"pancake drive: {dyn['text']}")
-        print(f"dynamic spline: meshing depth {dyn['meshing_depth'] * 1e3:.1f} um, {dyn['teeth_in_contact']:.2f} tooth "
-              f"pairs, min clearance {dyn['min_clearance'] * 1e3:.3f} um; its verdict {dyn['verdict']}"
+        print(f"dynamic spline: meshing depth {dyn['meshing_depth'] * 1e3:.1f} µm, {dyn['teeth_in_contact']:.2f} tooth "
+              f"pairs, min clearance {dyn['min_clearance'] * 1e3:.3f} µm; its verdict {dyn['verdict']}"
               + "".join(f"; {text}" for text in dyn["findings"]))
     verdict = result.verdict(limits)
     print(f"verdict: {verdict.overall}" + ("" if verdict.findings else
@@ -368,7 +368,7 @@ def _goal_text(row, goal):
     value = row["figures"][goal[0]]
     if value is None:
         return f"{goal[0]} not limited"
-    return f"{goal[0]} {value * 1e3:.4g} um" if goal[2] == "mm" else f"{goal[0]} {value:.4g} {goal[2]}"
+    return f"{goal[0]} {value * 1e3:.4g} µm" if goal[2] == "mm" else f"{goal[0]} {value:.4g} {goal[2]}"
 
 
 def cmd_build(args):

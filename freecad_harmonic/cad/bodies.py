@@ -25,7 +25,7 @@ from ..core.kinematics import ROLLING, rolling_elements
 from . import shapes
 from .shapes import bspline
 
-#: fit tolerance of the flexspline tooth outline, in multiples of m (0.1 um at m = 0.2)
+#: fit tolerance of the flexspline tooth outline, in multiples of m (0.1 µm at m = 0.2)
 TOOTH_FIT = 5e-4
 
 

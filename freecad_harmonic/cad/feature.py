@@ -5,8 +5,8 @@ parameters for the design keys). Recompute: engine (cached on the design)
 -> fitted B-splines built from poles, knots and degree -> the child sketch of one
 tooth space -> the circular-spline solid. Results are read-only outputs.
 
-Bad input: the engine's one-line message goes to the report view, the feature is
-marked in error and keeps its last good shape.
+Bad input: the engine's one-line message goes to the report view (no traceback), the
+Status says "error: ..." and the tree its error icon, and the last good shape stays.
 """
 import dataclasses
 import hashlib
@@ -271,13 +271,20 @@ class HarmonicDrive:
         self._cache = (key, result)
         return result
 
+    @staticmethod
+    def refuse(obj, text):
+        """Bad input: one line in the Report view (``<label>: <parameter>: <why and the
+        range>``), Status "error: ...", the last good shape kept. Not raised: FreeCAD
+        would print the line with a traceback and a "Recompute failed!" box; the tree
+        shows the error icon (gui.viewprovider)."""
+        obj.Status = f"error: {text}"
+        App.Console.PrintError(f"{obj.Label}: {text}\n")
+
     def execute(self, obj):
         try:
             result = self.result(obj)
         except DesignError as exc:
-            obj.Status = f"error: {exc}"
-            # the one message FreeCAD reports; the feature is marked, the shape stays
-            raise RuntimeError(f"{obj.Label}: {exc}") from None
+            return self.refuse(obj, str(exc))
         d = result.design
         try:
             outer = rims.check_outer(d, result.figures["circular_spline_root_radius"], value(obj, "OuterDiameter"))
@@ -285,15 +292,13 @@ class HarmonicDrive:
             if d.wave_generator not in ROLLING:
                 bodies.bearing_thickness(self.body_design(obj, result))
         except DesignError as exc:
-            obj.Status = f"error: {exc}"
-            raise RuntimeError(f"{obj.Label}: {exc}") from None
+            return self.refuse(obj, str(exc))
         note = update_sketch(obj, result)
         adopt_all(obj)
         solid = shapes.circular_spline(result.pieces, d.z_circular, outer, built_width(obj, d))
         problem = shapes.solid_problem(solid)
         if problem:
-            obj.Status = f"error: circular spline: {problem}; nothing was changed"
-            raise RuntimeError(f"{obj.Label}: {obj.Status}")
+            return self.refuse(obj, f"circular spline: {problem}; nothing was changed")
         obj.CircularSplineVolume = shapes.prism_volume(solid, built_width(obj, d))
         solid.Placement = obj.Placement
         obj.Shape = solid
@@ -309,7 +314,7 @@ class HarmonicDrive:
             setattr(obj, name, _pin_figure(pin, path))
         verdict = result.verdict()
         obj.Verdict = verdict.overall
-        obj.Findings = [finding.text for finding in verdict.findings]
+        obj.Findings = [finding.text for finding in verdict.findings] or ["none: every figure within its threshold"]
         obj.TeethInContact = float(f["teeth_in_contact"])
         load_note = self._load(obj, result, outer)
         note = "; ".join(n for n in (note, load_note) if n)

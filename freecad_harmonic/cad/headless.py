@@ -107,12 +107,12 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
                                                         edm_tolerance).values())
             if asm is not None:
                 written.append(assembly.export_step(asm, os.path.join(tmp, "assembly.step")))
-        print(f"circular spline: {len(obj.Shape.Faces)} faces, volume {obj.CircularSplineVolume:.3f} mm^3, "
+        print(f"circular spline: {len(obj.Shape.Faces)} faces, volume {obj.CircularSplineVolume.Value:.3f} mm^3, "
               f"valid {obj.Shape.isValid()}")
         if flexspline:
             fs = doc.getObject(obj.FlexsplineBody).Shape
             print(f"flexspline ({result.design.body_type}): {len(fs.Faces)} faces, volume "
-                  f"{obj.FlexsplineVolume:.3f} mm^3, valid {fs.isValid()}")
+                  f"{obj.FlexsplineVolume.Value:.3f} mm^3, valid {fs.isValid()}")
         if check_interference:
             print(f"interference of the solids: {obj.InterferenceAt}")
         if asm is not None:
@@ -145,7 +145,7 @@ def check_solid(name, body, count=1):
         raise DesignError(name, f"{problem}; nothing was written")
 
 
-#: STL chord tolerance, in multiples of the module (0.02 mm at m = 1, 4 um at m = 0.2):
+#: STL chord tolerance, in multiples of the module (0.02 mm at m = 1, 4 µm at m = 0.2):
 #: far below a printer's resolution
 STL_TOLERANCE = 0.02
 

@@ -42,7 +42,7 @@ def tolerance(design):
 
 
 #: teeth whose outline stays this far (multiples of m) radially inside the circular
-#: spline's bore everywhere are skipped before any common (0.4 um at m = 0.2: a
+#: spline's bore everywhere are skipped before any common (0.4 µm at m = 0.2: a
 #: hundred times the bore's sampling error, see :func:`windows`)
 MARGIN = 2e-3
 

@@ -125,13 +125,13 @@ RESULTS = [
     ("Findings", "App::PropertyStringList", "Results",
      "each finding: the figure, its value and the threshold it was held to"),
     ("TeethInContact", "App::PropertyFloat", "Results", "tooth pairs in contact (weaker flank, both waves)"),
-    ("CircularSplineVolume", "App::PropertyFloat", "Results",
-     "circular-spline volume (mm^3): section area by Gauss-Legendre on every knot span x face "
+    ("CircularSplineVolume", "App::PropertyVolume", "Results",
+     "circular-spline volume: section area by Gauss-Legendre on every knot span x face "
      "width (OCC's Shape.Volume integrates a face of many spans with a fixed rule)"),
-    ("FlexsplineVolume", "App::PropertyFloat", "Results",
-     "flexspline volume (mm^3), ring body: the same exact rule; cup or hat: OCC's"),
-    ("InterferenceVolume", "App::PropertyFloat", "Interference",
-     "largest volume (mm^3) shared by the flexspline teeth and the circular spline at the checked angles"),
+    ("FlexsplineVolume", "App::PropertyVolume", "Results",
+     "flexspline volume, ring body: the same exact rule; cup or hat: OCC's"),
+    ("InterferenceVolume", "App::PropertyVolume", "Interference",
+     "largest volume shared by the flexspline teeth and the circular spline at the checked angles"),
     ("InterferenceAt", "App::PropertyString", "Interference",
      "where and at which wave-generator angle the largest shared volume lies, or 'none'"),
     ("ToothSpaceSketch", "App::PropertyString", "Body", "name of the sketch of one tooth space (follows this feature)"),
@@ -154,12 +154,25 @@ def camel(key):
 
 
 def property_type(param):
-    """The FreeCAD property type of a core.params.Param."""
+    """The FreeCAD property type of a core.params.Param: lengths are
+    App::PropertyDistance (a Length would clamp a typed -1 mm to 0, and the message
+    would name 0), angles App::PropertyAngle, choices an enumeration."""
     if param.choices:
         return "App::PropertyEnumeration"
     if param.kind is int:
         return "App::PropertyInteger"
-    return {"mm": "App::PropertyLength", "deg": "App::PropertyAngle"}.get(param.unit, "App::PropertyFloat")
+    return {"mm": "App::PropertyDistance", "deg": "App::PropertyAngle"}.get(param.unit, "App::PropertyFloat")
+
+
+def _retype(obj, name, ftype, group, doc):
+    """Give a property of an older file its new type, its value and expression kept."""
+    keep = value(obj, name)
+    expressions = [e for e in getattr(obj, "ExpressionEngine", []) if e[0] == name]
+    obj.removeProperty(name)
+    obj.addProperty(ftype, name, group, doc)
+    setattr(obj, name, keep)
+    for path, expression in expressions:
+        obj.setExpression(path, expression)
 
 
 def design_properties():
@@ -200,6 +213,8 @@ def ensure(obj):
     choices = dict(CHOICES, ToothForm=tuple(FORMS), **{n: p.choices for n, p in params.items() if p.choices})
     defaults = dict(INPUT_DEFAULTS, ToothForm=DEFAULT_FORM, **{n: p.default for n, p in params.items()})
     for name, ftype, group, doc, _ in rows() + [row + (False,) for row in HIDDEN]:
+        if name in have and obj.getTypeIdOfProperty(name) != ftype:  # an older file's type
+            _retype(obj, name, ftype, group, doc)
         if name in have:
             if name in choices and list(obj.getEnumerationsOfProperty(name) or []) != list(choices[name]):
                 keep = getattr(obj, name)  # an older file's list of choices: the new ones, the value kept

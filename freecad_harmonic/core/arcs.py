@@ -42,7 +42,7 @@ SAMPLES = 48
 STRAIGHT = 1e7
 #: halvings of a parameter range before a curve is declared unfit for arcs
 MAX_DEPTH = 40
-#: the default tolerance is m / EDM_DIVISOR (1 um at m = 0.2 mm)
+#: the default tolerance is m / EDM_DIVISOR (1 µm at m = 0.2 mm)
 EDM_DIVISOR = 200.0
 #: the allowed tolerance, in multiples of m
 EDM_RANGE = (1e-4, 0.05)

@@ -440,6 +440,6 @@ def analyse(design, run):
     raise Refusal("generating_section",
                   f"no section can generate the circular spline: cut by section {g} (z = {z[g]:.4g} mm), "
                   f"section {worst['index']} (z = {worst['z']:.4g} mm, omega* = {worst['omega_star']:.4g}) "
-                  f"penetrates it by {-worst['min_clearance'] * 1e3:.4g} um at phi = "
+                  f"penetrates it by {-worst['min_clearance'] * 1e3:.4g} µm at phi = "
                   f"{worst['min_clearance_phi_deg']:.2f} deg (set relief profile or linear, raise backlash, "
                   "shorten face_width or lengthen body_length)", "interference")

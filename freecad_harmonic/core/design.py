@@ -28,7 +28,7 @@ SIMPLIFY = 2.5e-5
 #: the window of omega* that the envelope-simulation literature recommends; outside
 #: it the design is allowed but warned about
 OMEGA_WINDOW = (0.8, 1.2)
-#: the default fit tolerance is m / FIT_DIVISOR (0.5 um at m = 0.2 mm)
+#: the default fit tolerance is m / FIT_DIVISOR (0.5 µm at m = 0.2 mm)
 FIT_DIVISOR = 400.0
 #: an explicit fit tolerance, in multiples of m
 FIT_TOLERANCE = (1e-4, 0.05)
@@ -95,7 +95,7 @@ PARAMS = [
     Param("fit_method", "bspline", "", "curve used for CAD and profile.csv", kind=str,
           choices=("bspline", "polynomial", "interpolating")),
     Param("fit_tolerance", 0.0, "mm", "fitted flank stays between the envelope and this far outside it "
-          "(0: m / 400, 0.5 um at m = 0.2)", low=0.0, high=2.5),
+          "(0: m / 400, 0.5 µm at m = 0.2)", low=0.0, high=2.5),
     Param("poly_degree", 7, "1", "degree of the polynomial fit", kind=int, low=1, high=20),
     Param("extraction", "polar", "", "envelope extraction (cartesian: the classic max-Y per X, for comparison)",
           kind=str, choices=("polar", "cartesian")),

@@ -13,7 +13,7 @@ the ray (sin theta, cos theta) meets the outline at any phi. Two stages:
    segment that made it.
 2. **Continuous phi** (:func:`refine`): between two samples a tooth *corner* moves
    along its own trochoid-like path and the sampled maximum misses it to first
-   order in the step (1.7 um at 361 positions for a sharp 20 deg tooth on the
+   order in the step (1.7 µm at 361 positions for a sharp 20 deg tooth on the
    default gear). Every sampled local maximum that could hold the ray's true
    maximum is refined over [phi_k-2, phi_k+2]: SCAN + 1 uniform samples, then a
    golden-section search around the best of them (r(phi) on a ray is not unimodal:

@@ -187,7 +187,7 @@ def fit_bspline(pts, tol, degree=3):
     if hi is None:
         best = min(cache.values(), key=lambda r: r.max_dev)
         error = DesignError("fit_tolerance", f"no B-spline with up to {cap} poles keeps a flank piece within "
-                            f"+-{tol * 1e3:.4g} um of the envelope (best {best.max_dev * 1e3:.4g} um): "
+                            f"+-{tol * 1e3:.4g} µm of the envelope (best {best.max_dev * 1e3:.4g} µm): "
                             "raise fit_tolerance or rays")
         dev = np.where(np.isfinite(best.deviation), np.abs(best.deviation), np.inf)
         error.worst = int(np.argmax(dev)) // 2  # check points: the targets and the middles between

@@ -30,14 +30,14 @@ class Param:
     def label(self):
         """A short label in words with its unit, from the doc: parentheses and "/ m"
         dropped, cut at the first ';', ' = ' or ', ', a leading symbol ("e: ...") moved
-        to the end; e.g. "Convex arc centre, distance left of the tooth axis [x m]"."""
+        to the end; e.g. "Convex arc centre, distance left of the tooth axis [x module]"."""
         text = re.sub(r" \([^)]*\)", "", self.doc).replace(" / m", "")
         for cut in ("; ", " = ", ", "):
             text = text.split(cut, 1)[0]
         symbol = re.match(r"^(\w{1,3}): (.*)$", text)
         text = f"{symbol.group(2)} {symbol.group(1)}" if symbol else text.replace(": ", ", ")
         text = text[:1].upper() + text[1:]
-        unit = {"mm": " [mm]", "deg": " [deg]", "m": " [x m]", "h": " [x h]"}.get(self.unit, "")
+        unit = {"mm": " [mm]", "deg": " [°]", "m": " [x module]", "h": " [x tooth height]"}.get(self.unit, "")
         return text + unit
 
     def range_text(self):

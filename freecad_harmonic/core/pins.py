@@ -14,7 +14,7 @@ the dimension over and between balls or pins):
     c = 1 for an even Z, cos(pi / (2 Z)) for an odd one (the pins half a pitch off
     the diameter).
 
-Sensitivity (um of M per um of profile offset along the normal, both flanks): the pin
+Sensitivity (µm of M per µm of profile offset along the normal, both flanks): the pin
 moves along its radius by delta / |n . u_C| (u_C the unit radius through C), both pins,
 so dM / d delta = 2 c / |n . u_C|; a thicker flexspline tooth raises M over pins, a
 wider circular-spline space (thinner teeth) raises M between pins.

@@ -226,7 +226,7 @@ def _check_given(result):
     limit = verify.PENETRATION * d.module
     if worst < -limit:
         raise Refusal("tooth", f"the outline as given ({len(given)} points) penetrates the circular spline by "
-                      f"{-worst * 1e3:.3g} um (allowed {limit * 1e3:.3g} um) where its simplified "
+                      f"{-worst * 1e3:.3g} µm (allowed {limit * 1e3:.3g} µm) where its simplified "
                       f"{len(result.outline)} points did not", "interference")
 
 
@@ -369,7 +369,7 @@ def _refuse_no_mesh(design, figures):
     """One line for a design whose teeth do not mesh."""
     depth = figures["meshing_depth"]
     if depth <= 0:
-        raise Refusal("omega_star", f"the teeth do not mesh: meshing depth {depth * 1e3:.3f} um <= 0 "
+        raise Refusal("omega_star", f"the teeth do not mesh: meshing depth {depth * 1e3:.3f} µm <= 0 "
                       "(raise omega_star, or lower tip_clearance)", "no_mesh")
     for name, f in figures["flanks"].items():
         if not f["working_rays"]:

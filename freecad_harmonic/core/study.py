@@ -38,7 +38,7 @@ SECONDS_PER_DESIGN = 0.5
 SHAPE_EVERY = 4
 #: the last bits of a float differ between processes and even between two runs in one
 #: process (numpy's vector loops start where the memory alignment lets them), and a
-#: clearance of 0.1 um is the difference of two radii of 20 mm, so its noise is some
+#: clearance of 0.1 µm is the difference of two radii of 20 mm, so its noise is some
 #: 1e-14 mm: 4e-11 of its value. Figures are therefore rounded far below the engine's
 #: 1e-5 m accuracy, lengths to an absolute quantum of 1e-11 r_G (2e-10 mm at r_G = 20 mm),
 #: angles and tooth pairs to DIGITS significant digits, shapes to 1e-9 mm, so that a
@@ -47,15 +47,15 @@ DIGITS = 10
 LENGTH_QUANTUM = 1e-11
 
 COLUMNS = [
-    # key, header, unit, scale (mm -> um)
-    ("meshing_depth", "depth", "um", 1e3),
-    ("contact_width_deg", "width", "deg", 1.0),
-    ("contact_positions", "curves", "", 1.0),
-    ("teeth_in_contact", "pairs", "", 1.0),
-    ("root_clearance_major", "c_root", "um", 1e3),
-    ("tip_clearance_minor", "c_minor", "um", 1e3),
-    ("min_clearance", "c_min", "um", 1e3),
-    ("max_meshing_out_gap", "gap_out", "um", 1e3),
+    # key, header (in words: the study window's columns), unit, scale (mm -> µm)
+    ("meshing_depth", "meshing depth", "µm", 1e3),
+    ("contact_width_deg", "contact width", "°", 1.0),
+    ("contact_positions", "contact curves", "", 1.0),
+    ("teeth_in_contact", "tooth pairs in contact", "", 1.0),
+    ("root_clearance_major", "root clearance, major axis", "µm", 1e3),
+    ("tip_clearance_minor", "tip clearance, minor axis", "µm", 1e3),
+    ("min_clearance", "smallest clearance", "µm", 1e3),
+    ("max_meshing_out_gap", "meshing-out gap", "µm", 1e3),
 ]
 #: the figures a map can show, with their titles
 MAP_FIGURES = ("teeth_in_contact", "meshing_depth", "min_clearance", "max_meshing_out_gap")

@@ -212,7 +212,7 @@ def tooth_space(design, boundary, outline, wg, band=0.0):
     r_target = lift(dilated, max(r_top, tip_major + design.backlash + band), clearance)
     r_root = r_target[i_centre]
     if r_root <= r_tip:
-        raise Refusal("tip_clearance", f"the tooth space is {(r_tip - r_root) * 1e3:.3f} um shallower than "
+        raise Refusal("tip_clearance", f"the tooth space is {(r_tip - r_root) * 1e3:.3f} µm shallower than "
                       "the tip circle: the teeth do not mesh (raise omega_star, or lower tip_clearance)", "no_mesh")
     def on_target(q):
         """A corner point lies on the target at every ray (the fit sees every other)."""

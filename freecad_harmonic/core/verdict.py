@@ -106,12 +106,12 @@ def assess(design, figures, limits=None):
     tol = shop.get("profile_tolerance")
     c = figures["min_clearance"]
     if tol is not None and t["min_clearance"] <= 0 and -tol <= c < t["min_clearance"] * m:
-        out.append(Finding("interference_within_tolerance", "warning", "min_clearance", c * 1e3, -tol * 1e3, "um",
+        out.append(Finding("interference_within_tolerance", "warning", "min_clearance", c * 1e3, -tol * 1e3, "µm",
                            "-tolerance <= value < threshold", f"interference within tolerance: the tooth penetrates "
-                           f"the final curves by {-c * 1e3:.4g} um, less than the profile tolerance "
-                           f"{tol * 1e3:.4g} um (the workshop's own error is larger)"))
+                           f"the final curves by {-c * 1e3:.4g} µm, less than the profile tolerance "
+                           f"{tol * 1e3:.4g} µm (the workshop's own error is larger)"))
     else:
-        held("interference", "fail", "min_clearance", c, t["min_clearance"] * m, "um", 1e-3, "interference")
+        held("interference", "fail", "min_clearance", c, t["min_clearance"] * m, "µm", 1e-3, "interference")
     band = figures.get("band") or {}
     worst = band.get("worst") or {}
     where = f" (worst over omega* {band['ends'][0]['omega_star']:.4g}..{band['ends'][-1]['omega_star']:.4g})" \
@@ -122,12 +122,12 @@ def assess(design, figures, limits=None):
         values = [figures[key]] + ([worst[key]] if worst.get(key) is not None else [])
         return min(values)
 
-    held("jumping_risk", "warning", "meshing_depth", banded("meshing_depth"), t["depth_min"] * h, "um", 1e-3,
-         f"jumping risk (meshing depth below {t['depth_min']:g} h, h = {h * 1e3:.4g} um){where}")
+    held("jumping_risk", "warning", "meshing_depth", banded("meshing_depth"), t["depth_min"] * h, "µm", 1e-3,
+         f"jumping risk (meshing depth below {t['depth_min']:g} h, h = {h * 1e3:.4g} µm){where}")
     held("jumping_risk", "warning", "max_meshing_out_gap", figures["max_meshing_out_gap"], t["gap_max"] * h,
-         "um", 1e-3, f"jumping risk (meshing-out gap above {t['gap_max']:g} h, h = {h * 1e3:.4g} um)", ">")
+         "µm", 1e-3, f"jumping risk (meshing-out gap above {t['gap_max']:g} h, h = {h * 1e3:.4g} µm)", ">")
     held("tip_interference_risk", "warning", "tip_clearance_minor", banded("tip_clearance_minor"),
-         t["tip_clearance_min"] * m, "um", 1e-3, f"tip-interference risk at the minor axis "
+         t["tip_clearance_min"] * m, "µm", 1e-3, f"tip-interference risk at the minor axis "
          f"(below {t['tip_clearance_min']:g} m){where}")
     pairs = banded("teeth_in_contact")
     if shop.get("flank_contact_pairs") is not None and shop["edge_contact_pairs"] > 0:
@@ -152,11 +152,11 @@ def assess(design, figures, limits=None):
         wall = "rim" if design.body_type == "ring" else "tube wall"
         where = "below" if n.mismatch < 0 else "above"
         fix = ("no rim can put its middle there (the root circle lies "
-               f"{(n.root_depth - n.e) * 1e3:.4g} um below it): set neutral_layer to body"
+               f"{(n.root_depth - n.e) * 1e3:.4g} µm below it): set neutral_layer to body"
                if n.e <= n.root_depth else "set neutral_layer to body, or rim_thickness 0 to make the rim match")
-        out.append(Finding("neutral_layer_mismatch", "warning", "neutral_mismatch", n.mismatch * 1e3, 0.0, "um",
+        out.append(Finding("neutral_layer_mismatch", "warning", "neutral_mismatch", n.mismatch * 1e3, 0.0, "µm",
                            "value != 0", f"neutral layer mismatch: the body's neutral layer (the middle of its "
-                           f"{wall}) lies {abs(n.mismatch) * 1e3:.4g} um {where} the e = {n.e:.4g} mm the kinematics "
+                           f"{wall}) lies {abs(n.mismatch) * 1e3:.4g} µm {where} the e = {n.e:.4g} mm the kinematics "
                            f"uses (body: e = {n.body_e:.4g} mm): the drive as built does not move as computed; {fix}"))
     return Verdict(overall(out), out)
 

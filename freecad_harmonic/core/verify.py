@@ -17,7 +17,7 @@ so the check measures the curves between the points that built them.
   lifted target + fit_tolerance / 2.
 
 A result passes when the clearance is at least -PENETRATION m and the band
-deviation at most fit_tolerance / 2 + PENETRATION m (2.5e-4 m: 0.05 um at m = 0.2).
+deviation at most fit_tolerance / 2 + PENETRATION m (2.5e-4 m: 0.05 µm at m = 0.2).
 """
 from collections import namedtuple
 
@@ -72,10 +72,10 @@ def check(design, parts, rays, r_env, phi_env, r_target, flank_range, tolerance,
     clearance = float(gap[worst])
     reasons = []
     if clearance < -limit:
-        reasons.append(f"the flexspline tooth penetrates the fitted profile by {-clearance * 1e3:.4g} um "
-                       f"at phi = {np.degrees(phi_env[worst]):.3f} deg (allowed {limit * 1e3:.3g} um)")
+        reasons.append(f"the flexspline tooth penetrates the fitted profile by {-clearance * 1e3:.4g} µm "
+                       f"at phi = {np.degrees(phi_env[worst]):.3f} deg (allowed {limit * 1e3:.3g} µm)")
     if band_dev > band_limit:
-        reasons.append(f"the fitted flank leaves its band by {(band_dev - tolerance / 2) * 1e3:.4g} um "
-                       f"(allowed {limit * 1e3:.3g} um beyond fit_tolerance / 2)")
+        reasons.append(f"the fitted flank leaves its band by {(band_dev - tolerance / 2) * 1e3:.4g} µm "
+                       f"(allowed {limit * 1e3:.3g} µm beyond fit_tolerance / 2)")
     return Check(clearance, float(rays[worst]), float(phi_env[worst]), band_dev, band_limit, limit,
                  not reasons, "; ".join(reasons))

@@ -4,11 +4,11 @@ share load once the teeth deflect, and contact made by a tooth corner apart.
 Profile tolerance. The design's ``profile_tolerance`` (mm), or 0: the profile form
 tolerance of ISO 1328-1:1995 (6.3, the grade-5 value scaled by sqrt(2) per grade),
 
-    f_f_alpha = (2.5 sqrt(m) + 0.17 sqrt(d) + 0.5) 2^((Q - 5) / 2)  um,
+    f_f_alpha = (2.5 sqrt(m) + 0.17 sqrt(d) + 0.5) 2^((Q - 5) / 2)  µm,
 
 m the module, d = m Z_F the flexspline's pitch diameter (mm), Q the design's
 ``accuracy_grade`` (default 5, the grade precision strain wave gears are cut to). The
-standard covers m >= 0.5 mm; below it the formula is extrapolated (2.7 um at the
+standard covers m >= 0.5 mm; below it the formula is extrapolated (2.7 µm at the
 default m = 0.2, d = 40 mm, grade 5).
 
 Load sharing. From the exact sweep of :mod:`.clearance` (the smallest distance of
@@ -37,7 +37,7 @@ CORNER_DEG = 10.0
 
 
 def iso1328_profile_form(module, diameter, grade):
-    """f_f_alpha (um) of ISO 1328-1:1995 for module m and pitch diameter d (mm)."""
+    """f_f_alpha (µm) of ISO 1328-1:1995 for module m and pitch diameter d (mm)."""
     return (2.5 * math.sqrt(module) + 0.17 * math.sqrt(diameter) + 0.5) * 2.0 ** ((grade - 5) / 2)
 
 
@@ -78,7 +78,7 @@ def figures(design, outline, curves, sweep=None):
         edge[name] = clearance.pairs(design, sw.phi, touch & corner[idx])
     source = ("profile_tolerance" if design.profile_tolerance else
               f"ISO 1328-1 grade {design.accuracy_grade}: f_f_alpha = (2.5 sqrt(m) + 0.17 sqrt(d) + 0.5) "
-              f"2^((Q - 5) / 2) um" + (" (extrapolated below m 0.5)" if design.module < 0.5 else ""))
+              f"2^((Q - 5) / 2) µm" + (" (extrapolated below m 0.5)" if design.module < 0.5 else ""))
     return {"profile_tolerance": tolerance(design), "tolerance_source": source,
             "flank_contact_pairs": min(flank_pairs.values()),
             "edge_contact_pairs": min(edge.values()),

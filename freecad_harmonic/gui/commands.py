@@ -89,6 +89,7 @@ class CreateHarmonicDrive(_Command):
             Gui.doCommand("freecad_harmonic.cad.feature.adopt_all(drive)")
         App.ActiveDocument.commitTransaction()
         Gui.doCommand("App.ActiveDocument.recompute()")
+        Gui.doCommand("Gui.SendMsgToActiveView('ViewFit')")  # the new drive in view
 
 
 class EditHarmonicDrive(_Command):
@@ -204,13 +205,26 @@ class ExportDrive(_Command):
     menu = "Export"
     tip = "Export the bore profile (DXF, SVG, CSV) or the circular spline (STEP, STL)"
 
+    #: where the last export went, and its file type (FreeCAD's user parameters)
+    PREFS = "User parameter:BaseApp/Preferences/Mod/HarmonicDrive"
+
     def Activated(self):
         from PySide import QtGui
-        path, _ = QtGui.QFileDialog.getSaveFileName(
-            Gui.getMainWindow(), "Export harmonic drive", "circular_spline.step",
-            "STEP (*.step);;STL (*.stl);;DXF (*.dxf);;SVG (*.svg);;CSV (*.csv)")
-        if path:
-            self.run_dialog(f"hd_dialogs.export_to(drive, {path!r})")
+        from ..cad import exports
+
+        prefs = App.ParamGet(self.PREFS)
+        chosen = prefs.GetString("ExportFilter", "") or exports.filters().split(";;")[0]
+        doc_folder = os.path.dirname(App.ActiveDocument.FileName or "")
+        folder = prefs.GetString("ExportFolder", "") or doc_folder or os.path.expanduser("~")
+        path, selected = QtGui.QFileDialog.getSaveFileName(
+            Gui.getMainWindow(), "Export harmonic drive", os.path.join(folder, exports.default_name(chosen)),
+            exports.filters(), chosen)
+        if not path:
+            return
+        path = exports.with_extension(path, selected)
+        prefs.SetString("ExportFolder", os.path.dirname(path))
+        prefs.SetString("ExportFilter", selected or chosen)
+        self.run_dialog(f"hd_dialogs.export_to(drive, {path!r})")
 
 
 COMMANDS = {

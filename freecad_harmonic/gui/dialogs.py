@@ -1,13 +1,13 @@
 """Windows of the workbench: the envelope plot, the omega* study, the meshing
 animation, and the exports."""
-import os
-
+import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
-from ..cad import feature, schema
+from ..cad import exports, feature, schema
 from ..core import study
-from ..report import files, plots, profile_export
+from ..core.errors import DesignError
+from ..report import files, plots
 from .plotwidget import PlotWidget
 
 
@@ -230,9 +230,9 @@ class OptimizeDialog(QtGui.QDialog):
         form.addRow("Goal:", self.goal)
         self.clearance = self._spin(0.0, 1.0, 4, self.base.backlash if self.base else 0.0, " mm")
         form.addRow("Minimum clearance >=", self.clearance)
-        self.tip = self._spin(0.0, 2.0, 3, 0.1, " m")
+        self.tip = self._spin(0.0, 2.0, 3, 0.1, " x module")
         form.addRow("Tip clearance at the minor axis >=", self.tip)
-        self.depth = self._spin(0.0, 5.0, 3, 0.0, " m")
+        self.depth = self._spin(0.0, 5.0, 3, 0.0, " x module")
         self.depth.setToolTip("0: the verdict's threshold, half the tooth height")
         form.addRow("Meshing depth >= (0: half the tooth height)", self.depth)
         self.generations = QtGui.QSpinBox()
@@ -397,21 +397,16 @@ class MeshingAnimation(QtGui.QDialog):
 
 
 def export_to(obj, path):
-    """Export by extension: .dxf/.svg/.csv (the bore), .step/.stl (the circular spline)."""
-    ext = os.path.splitext(path)[1].lower()
-    result = obj.Proxy.result(obj)
-    bore = profile_export.bore_points(result.profile, result.design.z_circular)
-    if ext == ".dxf":
-        profile_export.write_dxf(path, result.pieces, result.design.z_circular, obj.Shape.BoundBox.XMax)
-    elif ext == ".svg":
-        profile_export.write_svg(path, bore, obj.Shape.BoundBox.XMax)
-    elif ext == ".csv":
-        profile_export.write_csv(path, bore)
-    elif ext in (".step", ".stp"):
-        obj.Shape.exportStep(path)
-    elif ext == ".stl":
-        from ..cad.headless import export_stl
-        export_stl(obj.Shape, path, result.design.module)
-    else:
-        raise ValueError(f"unknown export type {ext!r}: use .dxf, .svg, .csv, .step or .stl")
-    return path
+    """Export by extension (cad.exports): .dxf/.svg/.csv the bore, .step/.stl the
+    circular spline. A file that cannot be written is one line in the Report view and a
+    message box, no traceback; returns the path, or None."""
+    try:
+        return exports.export(obj, path)
+    except (DesignError, OSError) as exc:
+        text = f"{obj.Label}: {exc}"
+        App.Console.PrintError(text + "\n")
+        box = QtGui.QMessageBox(QtGui.QMessageBox.Warning, "Export harmonic drive", text, QtGui.QMessageBox.Ok,
+                                Gui.getMainWindow())
+        box.setAttribute(QtCore.Qt.WA_DeleteOnClose)
+        box.open()  # window-modal, without blocking the caller (a macro, a script)
+        return None

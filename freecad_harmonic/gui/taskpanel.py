@@ -173,10 +173,10 @@ class HarmonicDriveTaskPanel:
         f = result.figures
         right = f["flanks"]["right"]
         self.figures.setText(
-            f"meshing depth {f['meshing_depth'] * 1e3:.1f} um, contact phi {right['contact_range_deg'][0]:.2f}.."
+            f"meshing depth {f['meshing_depth'] * 1e3:.1f} µm, contact phi {right['contact_range_deg'][0]:.2f}.."
             f"{right['contact_range_deg'][1]:.2f} deg ({right['teeth_in_contact']:.1f} pairs/flank), "
-            f"min clearance {f['min_clearance'] * 1e3:.3f} um, meshing-out gap "
-            f"{f['max_meshing_out_gap'] * 1e3:.1f} um, fit {f['fit_max_deviation'] * 1e3:.3f} um")
+            f"min clearance {f['min_clearance'] * 1e3:.3f} µm, meshing-out gap "
+            f"{f['max_meshing_out_gap'] * 1e3:.1f} µm, fit {f['fit_max_deviation'] * 1e3:.3f} µm")
         self.preview.draw(plots.draw_preview, result)
         return True
 

@@ -23,9 +23,13 @@ class ViewProviderHarmonicDrive(Stateless):
         self.Object = vobj.Object
 
     def getIcon(self):
-        return os.path.join(ICONS, "HarmonicDrive.svg")
+        obj = getattr(self, "Object", None)
+        failed = obj is not None and str(getattr(obj, "Status", "")).startswith("error")
+        return os.path.join(ICONS, "HarmonicDriveError.svg" if failed else "HarmonicDrive.svg")
 
     def updateData(self, obj, prop):
+        if prop == "Status" and obj.ViewObject is not None and hasattr(obj.ViewObject, "signalChangeIcon"):
+            obj.ViewObject.signalChangeIcon()  # the error icon on or off
         if prop in ("FlexsplineBody", "WaveGeneratorBody"):
             child = obj.Document.getObject(getattr(obj, prop) or "")
             if child is not None and child.ViewObject is not None:

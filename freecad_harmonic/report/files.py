@@ -44,7 +44,7 @@ def _non_finite(value):
 
 def write_json(path, data):
     text = json.dumps(strict(data), indent=2, allow_nan=False)
-    with open(path, "w") as fh:
+    with open(path, "w", encoding="utf-8") as fh:
         fh.write(text + "\n")
 
 
@@ -76,7 +76,7 @@ def write_sections(path, result, rows):
     z (mm from the diaphragm), x, y (mm, tooth frame on the neutral layer)."""
     from ..core.coning import section_outline
 
-    with open(path, "w", newline="") as fh:
+    with open(path, "w", newline="", encoding="utf-8") as fh:
         fh.write("section,z,x,y\n")
         for row in rows:
             for x, y in section_outline(result.outline, row):
@@ -86,7 +86,7 @@ def write_sections(path, result, rows):
 
 def write_table(path, rows):
     """CSV of a list of flat dicts (the first row's keys as the header)."""
-    with open(path, "w", newline="") as fh:
+    with open(path, "w", newline="", encoding="utf-8") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)

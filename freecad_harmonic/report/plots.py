@@ -103,7 +103,7 @@ def draw_sections(fig, result):
     ax0.set_ylim(min(-0.5, min(r["min_clearance"] for r in rows) * 1.2e3), top)
     ax0.axhline(result.design.fit_tol * 1e3, color="k", lw=0.8, ls=":", label="fit band (contact)")
     ax0.set_xlabel("wave-generator angle phi (deg)")
-    ax0.set_ylabel("clearance to the profile (um)")
+    ax0.set_ylabel("clearance to the profile (µm)")
     ax0.set_title(f"{result.design.body_type} flexspline, {len(rows)} sections: smallest clearance "
                   "at each wave-generator angle", fontsize=9)
     ax0.legend(fontsize=7, loc="upper right")
@@ -119,7 +119,7 @@ def draw_sections(fig, result):
     ax2 = ax1.twinx()
     ax2.plot(z, [r["shift"] * 1e3 for r in rows], "s--", color="tab:red", label="profile shift")
     ax2.plot(z, [r["thickness"] * 1e3 for r in rows], "^:", color="tab:orange", label="thickness change")
-    ax2.set_ylabel("profile shift, thickness change (um)", color="tab:red")
+    ax2.set_ylabel("profile shift, thickness change (µm)", color="tab:red")
     ax2.legend(fontsize=7, loc="lower right")
     ax1.set_title(f"3-D tooth ({result.design.relief} law): tooth pairs per section", fontsize=9)
     ax1.grid(alpha=0.3)
@@ -193,16 +193,16 @@ def draw_deviation(fig, result):
             s, dev = _along(res)
             poles = sum(len(r.curve.poles) for r in res)
             worst = max(r.max_dev for r in res)
-            dev_text = f"max {worst * 1e3:.3f} um" if np.isfinite(worst) else "leaves its flank"
+            dev_text = f"max {worst * 1e3:.3f} µm" if np.isfinite(worst) else "leaves its flank"
             label = f"{method}: {dev_text}, {poles} poles, {len(res)} piece(s)"
             ax.plot(s, np.clip(dev, -1e3, 1e3) * 1e3, lw=1, label=label)
         ax.axhline(band, color="k", lw=0.6, ls=":")
         ax.axhline(-band, color="k", lw=0.6, ls=":")
-        ax.set_title(f"{side} flank (tip -> apex); dotted: +-{band:.3g} um about the band centre", fontsize=9)
+        ax.set_title(f"{side} flank (tip -> apex); dotted: +-{band:.3g} µm about the band centre", fontsize=9)
         ax.set_xlabel("arc length along the flank [mm]")
         ax.legend(fontsize=7, loc="lower left")
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel("deviation from the target [um]")
+    axes[0].set_ylabel("deviation from the target [µm]")
     lim = 3 * band
     axes[0].set_ylim(-lim, lim)
     fig.subplots_adjust(left=0.06, right=0.99, bottom=0.12, top=0.93, wspace=0.05)  # no tight_layout: one draw

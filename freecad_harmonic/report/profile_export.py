@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 
-#: chord tolerance of the exported polyline (mm): 0.05 um
+#: chord tolerance of the exported polyline (mm): 0.05 µm
 CHORD = 5e-5
 
 
@@ -153,7 +153,7 @@ def write_polyline_dxf(path, bore, outer_radius=None):
     if outer_radius:
         lines += ["0", "CIRCLE", "8", "OUTER", "10", "0.0", "20", "0.0", "30", "0.0", "40", f"{outer_radius:.9f}"]
     lines += ["0", "ENDSEC", "0", "EOF"]
-    with open(path, "w") as fh:
+    with open(path, "w", encoding="utf-8") as fh:
         fh.write("\n".join(lines) + "\n")
 
 
@@ -163,7 +163,7 @@ def write_svg(path, bore, outer_radius=None):
     d = "M " + " L ".join(f"{x:.6f},{y:.6f}" for x, y in bore) + " Z"
     circle = (f'<circle cx="0" cy="0" r="{outer_radius:.6f}" fill="none" stroke="black" '
               f'stroke-width="{r / 2000:.6f}"/>' if outer_radius else "")
-    with open(path, "w") as fh:
+    with open(path, "w", encoding="utf-8") as fh:
         fh.write(f'<svg xmlns="http://www.w3.org/2000/svg" width="{size:.3f}mm" height="{size:.3f}mm" '
                  f'viewBox="{-size / 2:.6f} {-size / 2:.6f} {size:.6f} {size:.6f}">\n'
                  f'<g transform="scale(1,-1)"><path d="{d}" fill="none" stroke="black" '

@@ -25,9 +25,9 @@ from .plots import _save
 VERDICT_COLOURS = {"good": "tab:green", "warnings": "tab:orange", "fails": "tab:red"}
 TITLES = {
     "teeth_in_contact": ("tooth pairs in contact", 1.0, ""),
-    "meshing_depth": ("meshing depth", 1e3, "um"),
-    "min_clearance": ("true minimum clearance", 1e3, "um"),
-    "max_meshing_out_gap": ("largest meshing-out gap", 1e3, "um"),
+    "meshing_depth": ("meshing depth", 1e3, "µm"),
+    "min_clearance": ("true minimum clearance", 1e3, "µm"),
+    "max_meshing_out_gap": ("largest meshing-out gap", 1e3, "µm"),
 }
 
 
@@ -71,11 +71,11 @@ def draw_study(fig, study):
     fig_of = lambda key, scale: np.array([study.rows[i]["figures"][key] * scale for i in ok])  # noqa: E731
     line = "-" if names is None else "o"  # names are not a scale: points, no lines between them
     if ok:
-        ax1.plot(x, fig_of("meshing_depth", 1e3), line, color="tab:blue", lw=1, ms=4, label="meshing depth [um]")
+        ax1.plot(x, fig_of("meshing_depth", 1e3), line, color="tab:blue", lw=1, ms=4, label="meshing depth [µm]")
         ax1.plot(x, fig_of("max_meshing_out_gap", 1e3), line, color="tab:purple", lw=1, ms=4,
-                 label="largest meshing-out gap [um]")
+                 label="largest meshing-out gap [µm]")
     ax1.set_xlabel(_label(study.param))
-    ax1.set_ylabel("um")
+    ax1.set_ylabel("µm")
     ax2 = ax1.twinx()
     if ok:
         ax2.plot(x, fig_of("teeth_in_contact", 1.0), line, color="0.2", lw=1.2, label="tooth pairs in contact")
@@ -170,7 +170,7 @@ def draw_convergence(fig, optimum):
     ax = fig.subplots()
     figure, sign, unit, words = GOALS[optimum.problem.goal]
     scale = 1e3 if unit == "mm" else 1.0
-    shown = "um" if unit == "mm" else unit
+    shown = "µm" if unit == "mm" else unit
     ev = [h[0] for h in optimum.history]
     best = [h[2] * scale if h[2] is not None and h[1] < PENALTY else np.nan for h in optimum.history]
     ax.step(ev, best, where="post", color="tab:blue", lw=1.4, label="best feasible design")

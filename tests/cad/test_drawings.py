@@ -76,7 +76,7 @@ def test_the_readmes_drawings_command_makes_pages_that_reopen_and_follow_the_dri
         assert len(cs.Shape.Faces) == 1 and len(cs.Shape.Wires) == 2
         # the outline's area (Green's rule on every knot span; OCC's Area of these faces is
         # 6 % off) times the length is the solid's volume: every tooth space is in it
-        assert shapes.section_area(cs.Shape) * cs.Length.Value == pytest.approx(drive.CircularSplineVolume, rel=1e-9)
+        assert shapes.section_area(cs.Shape) * cs.Length.Value == pytest.approx(drive.CircularSplineVolume.Value, rel=1e-9)
         made, volume = drive.Proxy.flexspline_shape(drive, drive.Proxy.result(drive))
         assert shapes.section_area(fs.Shape) * fs.Length.Value == pytest.approx(volume, rel=1e-9)
         assert len(fs.Shape.Faces) == 1 and len(fs.Shape.Wires) == 2

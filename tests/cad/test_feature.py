@@ -42,7 +42,7 @@ def test_solid_is_valid_closed_and_has_the_right_volume(drive):
     expected = (math.pi * outer ** 2 - area_bore) * drive.Shape.BoundBox.ZLength
     if not drive.FaceWidth.Value:  # 0: the README's 0.25 d for a ring, 0.1 d for a cup or hat
         assert drive.Shape.BoundBox.ZLength == pytest.approx({"ring": 0.25}.get(d.body_type, 0.1) * d.module * d.z_flex)
-    assert drive.CircularSplineVolume == pytest.approx(expected, rel=1e-5)
+    assert drive.CircularSplineVolume.Value == pytest.approx(expected, rel=1e-5)
 
 
 def test_the_pins_dimensions_are_read_only_properties(drive):

@@ -133,7 +133,7 @@ def test_stl_is_small_closed_and_within_its_tolerance(drive, tmp_path):
     box = drive.Shape.BoundBox
     bottom = [f for f in drive.Shape.Faces if isinstance(f.Surface, Part.Plane) and abs(f.BoundBox.ZMax - box.ZMin) < 1e-9]
     perimeter = sum(e.Length for f in bottom for e in f.Edges) / 2  # below the boundary's length: a stricter bound
-    assert abs(mesh.Volume - drive.CircularSplineVolume) < STL_TOLERANCE * m * perimeter * box.ZLength
+    assert abs(mesh.Volume - drive.CircularSplineVolume.Value) < STL_TOLERANCE * m * perimeter * box.ZLength
     assert path.stat().st_size < 5e6
 
 
@@ -144,7 +144,7 @@ def test_circular_spline_step_round_trip(drive, tmp_path):
     back = Part.read(path)
     assert len(back.Solids) == 1 and back.isValid()
     assert len(back.Faces) == len(drive.Shape.Faces) <= 4 * drive.ZCircular + 2
-    assert shapes.prism_volume(back, drive.Shape.BoundBox.ZLength) == pytest.approx(drive.CircularSplineVolume, rel=1e-9)
+    assert shapes.prism_volume(back, drive.Shape.BoundBox.ZLength) == pytest.approx(drive.CircularSplineVolume.Value, rel=1e-9)
 
 
 SMALL = {"z_flex": 60, "z_circular": 62, "module": 0.3, "face_width": 3.0, "sections": 3}
@@ -197,7 +197,7 @@ def test_cup_drive_in_the_feature_and_its_interference(doc):
                                 ZFlex=60, ZCircular=62, Module=0.3, FaceWidth=3.0, CheckInterference=True)
     assert drive.Status == "ok", drive.Status
     fs = doc.getObject(drive.FlexsplineBody)
-    assert fs.Shape.isValid() and len(fs.Shape.Solids) == 1 and drive.FlexsplineVolume > 0
+    assert fs.Shape.isValid() and len(fs.Shape.Solids) == 1 and drive.FlexsplineVolume.Value > 0
     assert drive.InterferenceAt.startswith("none"), drive.InterferenceAt
     # a fat tooth collides somewhere along the coned face width
     import dataclasses

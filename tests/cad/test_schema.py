@@ -61,14 +61,14 @@ def test_inline_custom_points_and_a_file_round_trip(doc):
 
 
 def test_a_new_design_key_is_one_row_of_the_engine_table(doc, monkeypatch):
-    """A Param appended to core.design.PARAMS is a Length property in its group, with
+    """A Param appended to core.design.PARAMS is a Distance property in its group, with
     its default, its doc and range as the tooltip, read into the design dict and
     written back; the task panel and the drawings take the same design_properties."""
     extra = Param("test_shim", 0.125, "mm", "shim under the test", low=0.0, high=2.0, group="Gear")
     monkeypatch.setattr(core_design, "PARAMS", core_design.PARAMS + [extra])
     monkeypatch.setattr(schema, "PARAMS", core_design.PARAMS)
     obj = _bare(doc)
-    assert obj.getTypeIdOfProperty("TestShim") == "App::PropertyLength"
+    assert obj.getTypeIdOfProperty("TestShim") == "App::PropertyDistance"
     assert obj.getGroupOfProperty("TestShim") == "Gear"
     assert obj.TestShim.Value == pytest.approx(0.125)
     assert "0 <= test_shim <= 2" in obj.getDocumentationOfProperty("TestShim")
@@ -85,3 +85,25 @@ def test_apply_is_one_undo_step_and_sets_only_what_changed(doc):
     assert obj.OmegaStar == pytest.approx(1.15)
     doc.undo()
     assert obj.OmegaStar == pytest.approx(before)
+
+
+def test_a_length_of_an_older_file_becomes_a_distance_and_a_negative_module_is_named(doc):
+    """An older file's Module was an App::PropertyLength (it clamps -1 to 0): restored,
+    it is a Distance with its value and expression kept; -1 mm typed is refused as -1,
+    in one line, the shape kept."""
+    obj = _bare(doc)
+    obj.removeProperty("Module")
+    obj.addProperty("App::PropertyLength", "Module", "Gear", "old")
+    obj.Module = 0.25
+    obj.setExpression("Module", "0.125 * 2")
+    obj.Proxy.onDocumentRestored(obj)
+    assert obj.getTypeIdOfProperty("Module") == "App::PropertyDistance"
+    doc.recompute()
+    assert obj.Module.Value == pytest.approx(0.25) and ("Module", "0.125 * 2") in obj.ExpressionEngine
+    assert obj.Status.startswith("ok")
+    volume = obj.Shape.Volume
+    obj.setExpression("Module", None)
+    obj.Module = -1
+    doc.recompute()
+    assert obj.Status == "error: module: -1 is out of range: a number, 0.05 <= module <= 50 mm"
+    assert obj.Shape.Volume == pytest.approx(volume)

@@ -61,10 +61,23 @@ def main():
         doc = App.newDocument("gui")
         Gui.runCommand("HarmonicDrive_Create")
         drive = doc.getObject("HarmonicDrive")
+        QtGui.QApplication.processEvents()
+        report["view_created"] = os.path.join(OUT, "view_created.png")  # as the command left it: no fit here
+        Gui.ActiveDocument.ActiveView.saveImage(report["view_created"], 600, 450, "White")
         doc.recompute()
         report["v0"] = drive.Shape.Volume
         report["view_drive"] = shot3d("view_drive.png")
         step("create")
+        # a bad value as the property editor sets it: one line, the error icon, the shape kept
+        drive.ZCircular = 201
+        doc.recompute()
+        QtGui.QApplication.processEvents()
+        report["bad_property"] = {"status": drive.Status, "icon": os.path.basename(drive.ViewObject.Proxy.getIcon()),
+                                  "volume": drive.Shape.Volume}
+        drive.ZCircular = 202
+        doc.recompute()
+        report["bad_property"]["icon_after"] = os.path.basename(drive.ViewObject.Proxy.getIcon())
+        step("bad property")
 
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(drive)
@@ -154,6 +167,31 @@ def main():
         import freecad_harmonic.gui.dialogs as dialogs
         for ext in ("step", "dxf", "svg", "csv"):
             dialogs.export_to(drive, os.path.join(OUT, f"export.{ext}"))
+        # the Export command as a user runs it: a name typed without an extension, the
+        # DXF filter chosen (the file dialog answered here); the dialog's proposal kept
+        from freecad_harmonic.cad import exports
+        asked = {}
+
+        def answer(parent, caption, where, filters, chosen):
+            asked.update(where=where, chosen=chosen)
+            return os.path.join(OUT, "typed_without_extension"), "DXF (*.dxf): the bore profile"
+
+        real = QtGui.QFileDialog.getSaveFileName
+        QtGui.QFileDialog.getSaveFileName = staticmethod(answer)
+        try:
+            Gui.Selection.clearSelection()
+            Gui.Selection.addSelection(drive)
+            Gui.runCommand("HarmonicDrive_Export")
+            Gui.runCommand("HarmonicDrive_Export")  # the second proposes the folder and type of the first
+        finally:
+            QtGui.QFileDialog.getSaveFileName = real
+        report["export_proposed"] = asked
+        report["export_typed"] = os.path.isfile(os.path.join(OUT, "typed_without_extension.dxf"))
+        report["export_bad"] = dialogs.export_to(drive, os.path.join(OUT, "export.iges")) is None
+        for w in QtGui.QApplication.topLevelWidgets():  # the bad export's message box
+            if isinstance(w, QtGui.QMessageBox):
+                report["export_message"] = w.text()
+                w.close()
         step("exports")
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(drive)

@@ -55,7 +55,13 @@ def test_no_python_exception_and_a_clean_report_view(session):
     assert "Traceback" not in session["_log"]
     lines = [ln for ln in session["report_view_before_stress"].splitlines() if ln.strip()
              and not any(own in ln for own in FREECAD_OWN)]
-    assert lines == []
+    # the session's bad inputs, each its one line, as meant: a property (Z_R - Z_F = 1)
+    # and an export (an .iges name); no traceback, no "Recompute failed!"
+    meant = ["HarmonicDrive: z_circular: Z_R - Z_F = 1: it must be a positive multiple of 2 (the number of "
+             "waves), e.g. z_circular = 202",
+             "HarmonicDrive: export: 'export.iges' has no known file type: use .step, .stl, .dxf, .svg, .csv "
+             "(the bore profile, the circular spline)"]
+    assert [ln.split("  ", 1)[-1].strip() for ln in lines] == meant, lines
     # the stress run: FreeCAD FEM's own progress lines and the workbench's summary, no error
     after = session["report_view"]
     assert "Flexspline stress (" in after and "Error" not in after and "Traceback" not in after
@@ -127,6 +133,30 @@ def test_omega_study_and_animation(session):
     assert session["anim_angle"] == pytest.approx(10.0)
     for name in ("study.csv", "study.png", "export.step", "export.dxf", "export.svg", "export.csv"):
         assert os.path.getsize(os.path.join(session["_out"], name)) > 0
+
+
+def test_a_bad_property_is_one_line_the_error_icon_and_the_shape_kept(session):
+    bad = session["bad_property"]
+    assert bad["status"].startswith("error: z_circular: Z_R - Z_F = 1")
+    assert bad["icon"] == "HarmonicDriveError.svg" and bad["icon_after"] == "HarmonicDrive.svg"
+    assert bad["volume"] == pytest.approx(session["v0"])
+
+
+def test_the_new_drive_is_in_view(session):
+    """After the Harmonic drive command the 3D view shows the drive (fitted), before
+    anything else touches the view."""
+    assert non_background(session["view_created"]) > 0.05
+
+
+def test_the_export_command_adds_the_chosen_type_and_remembers_it(session):
+    """A name typed without an extension gets the type chosen in the dialog; the next
+    Export proposes that folder, that type and its file name; an unknown type is one
+    line in a message box, nothing written."""
+    assert session["export_typed"] is True
+    assert session["export_proposed"]["chosen"].startswith("DXF")
+    assert session["export_proposed"]["where"] == os.path.join(session["_out"], "bore.dxf")
+    assert session["export_bad"] is True and "has no known file type" in session.get("export_message", "")
+    assert not os.path.exists(os.path.join(session["_out"], "export.iges"))
 
 
 def test_optimiser_applies_in_one_undo_step(session):

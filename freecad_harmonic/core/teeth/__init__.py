@@ -33,7 +33,7 @@ DEFAULT_FORM = "double_arc"
 #: error allowed where a smooth curve is sampled (SAMPLING m)
 ToothContext = namedtuple("ToothContext", "module z_flex z_circular r_f r_m e tol")
 
-#: chord error of the sampled outlines, in multiples of m: 5e-5 m = 0.01 um at
+#: chord error of the sampled outlines, in multiples of m: 5e-5 m = 0.01 µm at
 #: m = 0.2, far below the fit tolerance (m / 400), so the polyline is the curve
 SAMPLING = 5e-5
 
@@ -99,7 +99,7 @@ def _check_tooth_shape(outline, ctx, name):
     radius = np.hypot(outline[:, 0], outline[:, 1] + ctx.r_m)
     rise = radius.max() - max(radius[0], radius[-1])
     if rise < RISE * m:
-        raise DesignError(name, f"not a tooth: the outline rises {rise * 1e3:.3g} um above its ends (its points lie "
+        raise DesignError(name, f"not a tooth: the outline rises {rise * 1e3:.3g} µm above its ends (its points lie "
                           f"on or near one line or curve away from the flexspline centre); a tooth rises by about "
                           f"2 m = {2 * m:g} mm between its root lands")
     height = radius.max() - radius.min()

@@ -1,0 +1,75 @@
+"""The drive's exports by file type, for the GUI's Export command and for scripts (no
+Qt): the bore profile as DXF, SVG or CSV, the circular spline as STEP or STL.
+
+A name without an extension takes the one of the type chosen in the file dialog
+(:func:`with_extension`); an unknown type is one line (DesignError "export") naming
+the types there are.
+"""
+import os
+
+from ..core.errors import DesignError
+from ..report import profile_export
+
+#: extension -> (file-dialog filter, what is written, default file name)
+FORMATS = {
+    ".step": ("STEP (*.step *.stp)", "the circular spline", "circular_spline.step"),
+    ".stl": ("STL (*.stl)", "the circular spline", "circular_spline.stl"),
+    ".dxf": ("DXF (*.dxf)", "the bore profile", "bore.dxf"),
+    ".svg": ("SVG (*.svg)", "the bore profile", "bore.svg"),
+    ".csv": ("CSV (*.csv)", "the bore profile", "bore.csv"),
+}
+ALIASES = {".stp": ".step"}
+
+
+def filters():
+    """The file dialog's filter string (';;'-separated), in FORMATS order."""
+    return ";;".join(f"{label}: {what}" for label, what, _ in FORMATS.values())
+
+
+def extension_of(selected_filter):
+    """The extension of a filter of :func:`filters` (its first pattern), or None."""
+    for ext, (label, what, _) in FORMATS.items():
+        if selected_filter in (label, f"{label}: {what}"):
+            return ext
+    return None
+
+
+def with_extension(path, selected_filter=""):
+    """``path`` with the chosen filter's extension when it has none of the known ones."""
+    ext = os.path.splitext(path)[1].lower()
+    if ext in FORMATS or ext in ALIASES:
+        return path
+    chosen = extension_of(selected_filter)
+    return path + chosen if chosen else path
+
+
+def default_name(selected_filter):
+    """The file name a dialog on ``selected_filter`` proposes."""
+    ext = extension_of(selected_filter) or ".step"
+    return FORMATS[ext][2]
+
+
+def export(obj, path):
+    """Write the drive ``obj`` to ``path`` by its extension; returns the path."""
+    from .headless import export_stl
+
+    ext = os.path.splitext(path)[1].lower()
+    ext = ALIASES.get(ext, ext)
+    if ext not in FORMATS:
+        raise DesignError("export", f"{os.path.basename(path)!r} has no known file type: use "
+                          + ", ".join(FORMATS) + " (" + ", ".join(sorted({w for _, w, _ in FORMATS.values()})) + ")")
+    result = obj.Proxy.result(obj)
+    d = result.design
+    if ext in (".dxf", ".svg", ".csv"):
+        bore = profile_export.bore_points(result.profile, d.z_circular)
+        if ext == ".dxf":
+            profile_export.write_dxf(path, result.pieces, d.z_circular, obj.Shape.BoundBox.XMax)
+        elif ext == ".svg":
+            profile_export.write_svg(path, bore, obj.Shape.BoundBox.XMax)
+        else:
+            profile_export.write_csv(path, bore)
+    elif ext == ".step":
+        obj.Shape.exportStep(path)
+    else:
+        export_stl(obj.Shape, path, d.module)
+    return path

@@ -1,0 +1,53 @@
+"""The Export command's file types (cad.exports): a name without an extension takes
+the type chosen in the dialog, every type writes a file that its own reader takes
+back (ezdxf, FreeCAD's STEP and STL readers, the CSV's numbers), an unknown type is
+one line naming the types, and each filter proposes its own file name."""
+import os
+
+import pytest
+
+from .conftest import freecad
+
+App = freecad()
+
+from freecad_harmonic.cad import exports  # noqa: E402
+from freecad_harmonic.core.errors import DesignError  # noqa: E402
+
+
+def test_each_filter_gives_back_its_extension_and_its_name():
+    for f in exports.filters().split(";;"):
+        ext = exports.extension_of(f)
+        assert ext in exports.FORMATS and exports.default_name(f).endswith(ext)
+    assert exports.default_name("DXF (*.dxf): the bore profile") == "bore.dxf"
+    assert exports.with_extension("/x/mine", "CSV (*.csv): the bore profile") == "/x/mine.csv"
+    assert exports.with_extension("/x/mine.STL", "CSV (*.csv): the bore profile") == "/x/mine.STL"
+    assert exports.with_extension("/x/v1.2", "SVG (*.svg)") == "/x/v1.2.svg"  # ".2" is no file type
+
+
+def test_every_type_writes_what_its_reader_takes_back(drive, tmp_path):
+    import ezdxf
+    import Mesh
+    import Part
+
+    volume = drive.Shape.Volume
+    written = {}
+    for f in exports.filters().split(";;"):
+        path = exports.with_extension(str(tmp_path / exports.extension_of(f)[1:]), f)
+        written[os.path.splitext(path)[1]] = exports.export(drive, path)
+    assert {os.path.basename(p) for p in written.values()} == {"step.step", "stl.stl", "dxf.dxf", "svg.svg",
+                                                               "csv.csv"}
+    assert len(ezdxf.readfile(written[".dxf"]).modelspace()) > 0
+    assert Part.read(written[".step"]).Volume == pytest.approx(volume, rel=1e-6)
+    assert Mesh.Mesh(written[".stl"]).isSolid()
+    rows = [line.split(",") for line in open(written[".csv"]).read().split("\n")[1:] if line]
+    r = [(float(x) ** 2 + float(y) ** 2) ** 0.5 for x, y, *_ in rows]
+    d = drive.Proxy.result(drive).design
+    assert d.r_g - 2 * d.module < min(r) < d.r_g < max(r) < d.r_g + 2 * d.module  # around the pitch circle m Z_R / 2
+    assert "<svg" in open(written[".svg"]).read()
+
+
+def test_an_unknown_type_is_one_line_and_writes_nothing(drive, tmp_path):
+    with pytest.raises(DesignError) as err:
+        exports.export(drive, str(tmp_path / "drive.iges"))
+    assert err.value.parameter == "export" and "\n" not in str(err.value) and ".step" in str(err.value)
+    assert not os.listdir(tmp_path)
