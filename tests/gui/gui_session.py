@@ -89,7 +89,14 @@ def main():
         panel.set_field("OmegaStar", 1.2)
         panel.refresh()
         report["preview_s"] = time.perf_counter() - t
-        report["panel"] = grab(panel.form, "panel.png")
+        report["panel"] = grab(panel.container(), "panel.png")
+        report["panel_boxes"] = [box.windowTitle() for box in panel.sections]
+        report["panel_open"] = [box.is_open() for box in panel.sections]
+        report["panel_box_widths"] = {box.windowTitle(): box.minimumSizeHint().width() for box in panel.sections}
+        report["panel_box_widths"]["the panel"] = panel.form.minimumSizeHint().width()
+        gear = panel.sections[1]
+        report["panel_gear_rows_height"] = (gear.body.height(), gear.body.layout().heightForWidth(gear.body.width()))
+        report["panel_verdict"] = panel.verdict.text()
         report["accepted"] = panel.accept()
         report["v_omega12"] = drive.Shape.Volume
         report["omega_after"] = drive.OmegaStar
@@ -107,7 +114,34 @@ def main():
         report["bad_marked"] = "ffd6d6" in panel.fields["ZCircular"][0].styleSheet()
         report["bad_accept"] = panel.accept()
         report["z_after_bad"] = drive.ZCircular
-        report["panel_bad"] = grab(panel.form, "panel_bad.png")
+        report["panel_bad"] = grab(panel.container(), "panel_bad.png")
+        # two bad fields at once, both marked, each named by its label
+        panel.set_field("ZCircular", 202)
+        panel.set_field("ZFlex", 5)
+        panel.set_field("OmegaStar", -1.0)
+        panel.refresh()
+        report["two_bad"] = {"message": panel.message.text(), "note": panel.preview_note.text(),
+                             "marked": sorted(n for n, (w, _, _) in panel.fields.items() if "ffd6d6" in w.styleSheet())}
+        panel.set_field("ZFlex", 200)
+        # a decimal comma typed: a decimal point
+        panel.type_into("OmegaStar", "1,15")
+        report["comma"] = panel.fields["OmegaStar"][0].value()
+        # Enter checks and refreshes, never closes the panel
+        edit = panel.fields["Module"][0].findChild(QtGui.QLineEdit)
+        for kind in (QtCore.QEvent.KeyPress, QtCore.QEvent.KeyRelease):
+            QtGui.QApplication.sendEvent(edit, QtGui.QKeyEvent(kind, QtCore.Qt.Key_Return, QtCore.Qt.NoModifier))
+        QtGui.QApplication.processEvents()
+        report["enter_kept_open"] = Gui.Control.activeDialog() and panel.valid
+        # the custom tooth: a points file chosen for it
+        points = os.path.join(OUT, "tooth.csv")
+        with open(points, "w") as fh:
+            fh.write("x,y\n-0.3,-0.18\n-0.2,-0.18\n-0.09,0.16\n0.09,0.16\n0.2,-0.18\n0.3,-0.18\n")
+        panel.set_field("OmegaStar", 1.0)
+        panel.tooth_form.setCurrentIndex(panel.tooth_form.findData("custom"))
+        panel.choose_points_file(points)
+        report["custom_ok"] = panel.refresh() and panel.design_dict()["tooth"].get("file") == points
+        report["custom_message"] = panel.message.text()
+        report["custom_visible"] = panel.custom_box.isVisible()
         panel.reject()
         step("bad value")
 

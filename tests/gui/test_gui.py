@@ -114,6 +114,28 @@ def test_stress_command_shows_the_result_pipeline(session):
     assert non_background(session["view_stress"]) > 0.02
 
 
+def test_the_panel_fits_the_dock_and_shows_the_verdict_first(session):
+    """Task boxes: the verdict and preview first, then the gear fields; each fits the
+    dock's default width (labels wrap above their fields); the verdict is in words."""
+    assert session["panel_boxes"][:2] == ["Verdict and preview", "Gear"]
+    assert max(session["panel_box_widths"].values()) <= 260, session["panel_box_widths"]
+    assert session["panel_open"] == [True, True, True, True, False]  # the engine's settings folded
+    shown, needed = session["panel_gear_rows_height"]
+    assert shown >= needed  # the rows are not squeezed: the task view scrolls
+    # omega* 1.2 typed: few pairs on the flanks, a warning with its finding in words
+    assert "Verdict: warnings" in session["panel_verdict"] and "<li>small contact zone" in session["panel_verdict"]
+
+
+def test_the_panel_marks_every_bad_field_reads_a_decimal_comma_and_takes_a_points_file(session):
+    bad = session["two_bad"]
+    assert bad["marked"] == ["OmegaStar", "ZFlex"]
+    assert "Flexspline tooth count Z_F: " in bad["message"] and "Radial deformation coefficient omega*: " in bad["message"]
+    assert bad["note"] == "The preview shows the last valid design."
+    assert session["comma"] == pytest.approx(1.15)
+    assert session["enter_kept_open"] is True
+    assert session["custom_ok"] is True and session["custom_visible"] is True, session["custom_message"]
+
+
 def test_panel_edit_changes_the_solid_and_undo_restores_it(session):
     assert session["accepted"] is True and session["omega_after"] == pytest.approx(1.2)
     assert session["v_omega12"] != pytest.approx(session["v0"], rel=1e-6)
@@ -122,7 +144,8 @@ def test_panel_edit_changes_the_solid_and_undo_restores_it(session):
 
 
 def test_bad_value_is_shown_inline_and_never_applied(session):
-    assert "z_circular" in session["bad_message"] and "multiple of 2" in session["bad_message"]
+    assert session["bad_message"].startswith("Circular-spline tooth count Z_R: ") and "multiple of 2" in session["bad_message"]
+    assert "z_circular" not in session["bad_message"]  # the label on screen, not the JSON key
     assert session["bad_marked"] is True
     assert session["bad_accept"] is False and session["z_after_bad"] == 202
 
