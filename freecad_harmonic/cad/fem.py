@@ -131,10 +131,10 @@ LIMIT_BASE = 600.0
 LIMIT_PER_NODE = 0.005
 
 
-def _run(command, cwd, what, poll=None, limit=LIMIT_BASE):
+def _run(command, cwd, what, poll=None, limit=LIMIT_BASE, env=None):
     """Run Gmsh or CalculiX under :func:`.programs.run` (killed with its children on
     Cancel, a signal or past ``limit`` s); returns its output."""
-    return programs.run(command, cwd, what, "stress", limit, poll, hint='a coarser mesh: "mesh": "coarse"')
+    return programs.run(command, cwd, what, "stress", limit, poll, hint='a coarser mesh: "mesh": "coarse"', env=env)
 
 
 def mesh(section, geometry, design, settings, workdir, gmsh, poll=None):
@@ -317,8 +317,27 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         stage(0.4, "solving (CalculiX)")
         t0 = time.perf_counter()
         base = os.path.splitext(os.path.basename(fea.inp_file_name))[0]
-        _run([ccx, "-i", base], os.path.dirname(fea.inp_file_name), "ccx", poll,
-             LIMIT_BASE + LIMIT_PER_NODE * len(xyz))
+        where = os.path.dirname(fea.inp_file_name)
+        follow = {"words": None, "since": t0}
+
+        def solving():
+            """The bar moves with CalculiX's own log (its C part line-buffered by stdbuf -oL,
+            its Fortran part unbuffered)."""
+            try:
+                with open(os.path.join(where, "ccx.log"), errors="replace") as log:
+                    now = calculix.solve_stage(log.read())
+            except OSError:
+                now = calculix.solve_stage("")
+            if now.words != follow["words"]:
+                follow.update(words=now.words, since=time.perf_counter())
+            share = calculix.solve_share(now, time.perf_counter() - follow["since"], os.cpu_count() or 1)
+            current[:] = [0.4 + 0.45 * share,
+                          f"solving (CalculiX): {now.words}, {time.perf_counter() - t0:.0f} s"]
+            poll()
+
+        line_buffered = [shutil.which("stdbuf"), "-oL"] if shutil.which("stdbuf") else []
+        _run(line_buffered + [ccx, "-i", base], where, "ccx", solving, LIMIT_BASE + LIMIT_PER_NODE * len(xyz),
+             env={"GFORTRAN_UNBUFFERED_ALL": "1"})  # its Fortran part writes the stages: unbuffered too
         timings["solve"] = time.perf_counter() - t0
         stage(0.85, "reading the results")
         t0 = time.perf_counter()

@@ -21,12 +21,12 @@ def kill_group(proc):
     proc.wait()
 
 
-def run(command, cwd, what, parameter, limit, poll=None, threads=None, hint=""):
+def run(command, cwd, what, parameter, limit, poll=None, threads=None, hint="", env=None):
     """Run ``command`` in ``cwd`` with its output in ``cwd/what.log``, calling ``poll()``
     every 0.1 s; returns the output. Past ``limit`` seconds, or on a failing exit, one
     DesignError naming ``parameter`` (the program's last line; ``hint`` after a
-    timeout). ``threads``: OMP_NUM_THREADS (default: every core)."""
-    env = dict(os.environ, OMP_NUM_THREADS=str(threads or os.cpu_count() or 1))
+    timeout). ``threads``: OMP_NUM_THREADS (default: every core); ``env``: more variables."""
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads or os.cpu_count() or 1), **(env or {}))
     path = os.path.join(cwd, f"{what}.log")
     with open(path, "w") as log:
         # its own process group, so that a kill takes its children (ccx's solver threads, gmsh's) too

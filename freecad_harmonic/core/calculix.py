@@ -9,10 +9,14 @@ graded towards the free end), second-order (Mesh.ElementOrder 2, straight-sided)
 saved as UNV.
 
 CalculiX (:func:`inject`): the node set and *TRANSFORM of the bore go before the first
-*STEP, the bore's boundary lines at the end of the last step. Its ASCII result file
+*STEP, the bore's boundary lines at the end of the last step. Its log, written line by
+line, says where it is (:func:`solve_stage`, :func:`solve_share`: the progress bar). Its ASCII result file
 (.frd, :func:`read_frd_stress`): block " -4  STRESS", one " -1" record per node, the
 node id in columns 4-13 and six 12-column values xx, yy, zz, xy, yz, zx.
 """
+import math
+from collections import namedtuple
+
 import numpy as np
 
 from .errors import DesignError
@@ -99,3 +103,54 @@ def mid_plane_triangles(inp_path, ids, xyz, z=0.0):
     return np.vstack(tri)
 
 
+
+
+#: CalculiX's log lines, in the order it writes them, and the share of the solve each
+#: starts (the second "for the stress calculation" follows the factoring: the stresses)
+MILESTONES = [("STEP", 0.02, "reading the model"),
+              ("Decascading the MPC", 0.05, "the wave generator's constraints"),
+              ("Determining the structure of the matrix", 0.08, "the structure of the matrix"),
+              ("stiffness/mass contributions", 0.2, "the stiffness matrix"),
+              ("Factoring the system of equations", 0.3, "factoring the equations"),
+              ("for the stress calculation", 0.92, "the stresses"),
+              ("Job finished", 1.0, "done")]
+#: factoring time (s) of spooles on one core, per (nonzero matrix entries)^1.5: measured
+#: on this project's meshes (2.2e6 entries: 2.7 s; 12.1e6: 43 s on 2 cores, 2026-12-21)
+FACTOR_SECONDS = 8e-10
+
+Stage = namedtuple("Stage", "start end words equations nonzeros")
+
+
+def solve_stage(text):
+    """Where CalculiX is, from its log so far (run line-buffered): Stage(start, end
+    share of the solve, what it does in words, equations, nonzero entries; None until
+    printed)."""
+    at = 0  # the milestone reached, searched in order (the stress line comes twice)
+    pos = 0
+    for k, (marker, _, _) in enumerate(MILESTONES):
+        found = text.find(marker, pos)
+        if found < 0:
+            break
+        at, pos = k, found + len(marker)
+    if at == 0 and text.find(MILESTONES[0][0]) < 0:
+        return Stage(0.0, MILESTONES[0][1], "starting", None, None)
+    numbers = {}
+    for name, label in (("equations", "number of equations"),
+                        ("nonzeros", "number of nonzero lower triangular matrix elements")):
+        found = text.find(label)
+        if found >= 0:
+            rest = text[found + len(label):].split()
+            numbers[name] = int(rest[0]) if rest and rest[0].isdigit() else None
+    end = MILESTONES[at + 1][1] if at + 1 < len(MILESTONES) else 1.0
+    return Stage(MILESTONES[at][1], end, MILESTONES[at][2], numbers.get("equations"), numbers.get("nonzeros"))
+
+
+def solve_share(stage, seconds, threads=1):
+    """The share (0..1) of the solve done, ``seconds`` into ``stage``: its start, then
+    towards its end as 1 - exp(-t / tau), tau the factoring's expected time
+    FACTOR_SECONDS nonzeros^1.5 / threads (5 s for the other stages): it never stops
+    moving and never reaches the next stage before CalculiX does."""
+    tau = 5.0
+    if stage.words == "factoring the equations" and stage.nonzeros:
+        tau = max(FACTOR_SECONDS * stage.nonzeros ** 1.5 / max(threads, 1), 1.0)
+    return stage.start + (stage.end - stage.start) * (1.0 - math.exp(-max(seconds, 0.0) / tau)) * 0.95

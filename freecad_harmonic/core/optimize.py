@@ -236,7 +236,8 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
     seen = {}  # x tuple -> (objective, row)
     history = []
     clock = time.perf_counter()
-    state = {"evals": 0, "stopped": None}
+    state = {"evals": 0, "stopped": None, "phase": "evolution", "marks": []}
+    polish_n = POLISH_PER_VARIABLE * n if polish else 0
     if timed:  # the start design was run to time it: counted once, never run again
         seen[start_key] = (problem.objective(timed[2]), timed[2])
         state["evals"] = 1
@@ -252,14 +253,29 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
             if progress:
                 k = state["evals"] + done
                 elapsed = time.perf_counter() - clock
-                left = elapsed / max(k, 1) * max(total - k, 0)
-                progress(min(k / total, 1.0), f"{k} designs evaluated, about {left:.0f} s left")
+                progress(min(k / total, 1.0), f"{k} designs evaluated, {time_left(k, elapsed)}")
 
         rows = runner.map(study.evaluate, tasks, step, cancel)
         for x, row in zip(todo, rows):
             seen[x] = (problem.objective(row), row)
         state["evals"] += len(todo)
         return [seen[x][0] for x in xs]
+
+    def time_left(k, elapsed):
+        """The time left at the recent pace (the last few batches, not the mean since the
+        start): the evolution's designs run side by side on the pool, the polish's one
+        after another (each then takes the pool's width times as long)."""
+        marks = state["marks"]
+        marks.append((elapsed, k))
+        del marks[:-8]
+        t0, k0 = marks[0]
+        pace = (elapsed - t0) / (k - k0) if k > k0 else elapsed / max(k, 1)  # s per design
+        if state["phase"] == "evolution":
+            width = runner.parallel if runner is not None else 1
+            left = max(total - polish_n - k, 0) * pace + polish_n * pace * width
+        else:
+            left = max(total - k, 0) * pace
+        return f"about {left:.0f} s left" + (" (polishing the best)" if state["phase"] == "polish" else "")
 
     def generation(xk, convergence=None):
         best = min(seen.values(), key=lambda v: v[0])
@@ -281,6 +297,7 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
         except Cancelled:
             status, best_x = "cancelled", None
         if polish and status != "cancelled" and seen[best_x][0] < PENALTY:
+            state["phase"], state["marks"] = "polish", []
             try:
                 minimize(lambda x: evaluate([np.clip(x, *np.array(problem.bounds).T)])[0], np.array(best_x),
                          method="Nelder-Mead", bounds=problem.bounds,

@@ -126,9 +126,14 @@ class OmegaStudyDialog(QtGui.QDialog):
         self.message.setStyleSheet("color: #b00020;")
         layout.addWidget(self.message)
         self.table = QtGui.QTableWidget()
-        layout.addWidget(self.table)
+        self.table.setWordWrap(True)
+        header = self.table.horizontalHeader()
+        header.setDefaultAlignment(QtCore.Qt.AlignCenter | QtCore.Qt.TextWordWrap)
         self.plot = PlotWidget(size=(13, 5.2))
-        layout.addWidget(self.plot)
+        self.split = QtGui.QSplitter(QtCore.Qt.Vertical)  # drag to give the table or the plot more room
+        self.split.addWidget(self.table)
+        self.split.addWidget(self.plot)
+        layout.addWidget(self.split)
         self.result = None
 
     def _values(self):
@@ -182,7 +187,15 @@ class OmegaStudyDialog(QtGui.QDialog):
                 else:
                     text = f"{int(v)}" if k == "contact_positions" else f"{v * scale[k]:.3f}"
                 self.table.setItem(i, j, QtGui.QTableWidgetItem(text))
-        self.table.resizeColumnsToContents()
+        header = self.table.horizontalHeader()
+        for j, k in enumerate(keys):  # narrow figure columns, headers wrapped; the findings take the rest
+            self.table.setColumnWidth(j, 95 if k not in ("findings", "verdict") else 80)
+        header.setStretchLastSection(True)
+        header.setMinimumHeight(48)
+        self.table.resizeRowsToContents()
+        shown = min(len(rows), 12)  # every row of a study of up to 12 designs without scrolling
+        need = header.height() + sum(self.table.rowHeight(i) for i in range(shown)) + 6
+        self.split.setSizes([need, max(self.height() - need - 80, 300)])
         from ..report import study_plots
         self.plot.draw(study_plots.draw_study, self.result)
 
@@ -254,6 +267,7 @@ class OptimizeDialog(QtGui.QDialog):
         layout.addWidget(self.message)
         self.plot = PlotWidget(size=(8, 4.2))
         layout.addWidget(self.plot)
+        self.plot.draw(_placeholder, "Run to see the goal and the best design, generation by generation")
 
     @staticmethod
     def _spin(lo, hi, decimals, value, suffix):
@@ -299,8 +313,16 @@ class OptimizeDialog(QtGui.QDialog):
         """The best design onto the drive, one undo step, then one recompute."""
         if self.best is None:
             return False
-        schema.apply(self.obj, schema.properties_from_design(self.best.best), "Apply optimised tooth")
+        changed = schema.apply(self.obj, schema.properties_from_design(self.best.best), "Apply optimised tooth")
+        self.message.setText(f"Applied to {self.obj.Label}: " + (", ".join(changed) or "nothing changed")
+                             + f"; its verdict now: {self.obj.Verdict}. Edit > Undo gives the drive back.")
+        self.apply_button.setEnabled(False)
         return True
+
+
+def _placeholder(fig, text):
+    """An empty figure that says what will be drawn there."""
+    fig.text(0.5, 0.5, text, ha="center", va="center", color="0.45", fontsize=10)
 
 
 def _num(v):

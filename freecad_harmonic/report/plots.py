@@ -136,22 +136,24 @@ def deviation_figure(result, path):
 
 def draw_envelope(fig, result):
     d, sp = result.design, result.space
-    ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.4, 1]})
+    ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.4, 1], "wspace": 0.32})  # room for ax1's label
     y0 = _frame(result)
     half = d.r_g * np.sin(d.pitch_angle / 2)
     ax0.set_xlim(-half, half)
     ax0.set_ylim(sp.r_tip - y0 - 0.35 * d.module, sp.r_root - y0 + 0.25 * d.module)
     sc = _draw_space(ax0, result)
-    ax0.legend(loc="lower center", fontsize=7, framealpha=0.9)
-    ax0.set_title(f"{d.tooth['form']} tooth, m = {d.module:g} mm, Z_F = {d.z_flex}, Z_R = {d.z_circular}, "
-                  f"omega* = {d.omega_star:g}, {d.wave_generator}", fontsize=9)
+    ax0.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=7, framealpha=0.9)  # off the curves
+    fig.suptitle(f"{d.tooth['form']} tooth, m = {d.module:g} mm, Z_F = {d.z_flex}, Z_R = {d.z_circular}, "
+                 f"omega* = {d.omega_star:g}, {d.wave_generator}", fontsize=10)
+    ax0.set_title("one tooth space", fontsize=9)
     right = np.vstack(sp.right)
     xs, ys = right[:, 0], right[:, 1] - y0
     pad = 0.15 * (ys.max() - ys.min())
     _draw_space(ax1, result, zoom=((xs.min() - pad, xs.max() + pad), (ys.min() - pad, ys.max() + pad)))
     ax1.set_title("right flank", fontsize=9)
+    fig.subplots_adjust(left=0.08, right=0.9, bottom=0.24, top=0.86)
     cb = fig.colorbar(sc, ax=[ax0, ax1], shrink=0.8, pad=0.02)
-    cb.set_label("wave-generator angle phi of contact [deg]")
+    cb.set_label("wave-generator angle phi of contact [°]")
 
 
 def draw_preview(fig, result):
@@ -195,14 +197,15 @@ def draw_deviation(fig, result):
             worst = max(r.max_dev for r in res)
             dev_text = f"max {worst * 1e3:.3f} µm" if np.isfinite(worst) else "leaves its flank"
             label = f"{method}: {dev_text}, {poles} poles, {len(res)} piece(s)"
-            ax.plot(s, np.clip(dev, -1e3, 1e3) * 1e3, lw=1, label=label)
+            out = not np.isfinite(worst) or worst * 1e3 > 3 * band  # off the scale: drawn faint
+            ax.plot(s, np.clip(dev, -1e3, 1e3) * 1e3, lw=0.8 if out else 1, alpha=0.5 if out else 1, label=label)
         ax.axhline(band, color="k", lw=0.6, ls=":")
         ax.axhline(-band, color="k", lw=0.6, ls=":")
         ax.set_title(f"{side} flank (tip -> apex); dotted: +-{band:.3g} µm about the band centre", fontsize=9)
         ax.set_xlabel("arc length along the flank [mm]")
-        ax.legend(fontsize=7, loc="lower left")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.17))  # below: off the curves
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("deviation from the target [µm]")
     lim = 3 * band
     axes[0].set_ylim(-lim, lim)
-    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.12, top=0.93, wspace=0.05)  # no tight_layout: one draw
+    fig.subplots_adjust(left=0.08, right=0.99, bottom=0.34, top=0.92, wspace=0.05)  # no tight_layout: one draw

@@ -90,10 +90,15 @@ def draw_study(fig, study):
         ax1.axvspan(*OMEGA_WINDOW, color="tab:green", alpha=0.06)
     handles = ax1.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
     handles += [Patch(color=c, label=f"verdict: {k}") for k, c in VERDICT_COLOURS.items()]
-    ax1.legend(handles=handles, fontsize=7, loc="center right", framealpha=0.85)
+    # below the axes, off the curves
+    ax1.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, framealpha=0.85)
     ax1.grid(alpha=0.3)
     refused = len(study.rows) - len(ok)
-    ax1.set_title(f"{len(study.rows)} designs, {refused} refused (shaded; the table says why)", fontsize=9)
+    failing = sum(row["verdict"] == "fails" for row in study.rows)
+    title = f"{len(study.rows)} designs, " + (f"{refused} refused" if refused else "none refused")
+    if failing:
+        title += f"; {failing} failing (shaded red: the table says why)"
+    ax1.set_title(title, fontsize=9)
     _draw_load(ax3, study, x, ok, names is not None)
     for ax in (ax1, ax3):
         _name_ticks(ax, names)
@@ -122,7 +127,8 @@ def _draw_load(ax, study, x, ok, points=False):
                 ax.annotate(name, (xi, yi), fontsize=6, xytext=(0, 4), textcoords="offset points",
                             ha="center", color="tab:red")
         handles = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
-        ax.legend(handles=handles, fontsize=7, loc="best", framealpha=0.85)
+        ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2,
+                  framealpha=0.85)
     ax.set_xlabel(_label(study.param))
     ax.set_ylabel("torque [N m]")
     ax.set_yscale("log")

@@ -59,3 +59,43 @@ def test_mid_plane_triangles_are_the_faces_in_the_plane(tmp_path):
                     f"2, 1, 2, 5, 6, {mids}\n*STEP\n")
     tri = calculix.mid_plane_triangles(str(path), ids, xyz, z=0.0)
     assert sorted(map(sorted, tri.tolist())) == [[0, 1, 2]]
+
+
+LOG = """ STEP            1
+ Static analysis was selected
+ Decascading the MPC's
+ Determining the structure of the matrix:
+ number of equations
+ 67223
+ number of nonzero lower triangular matrix elements
+ 2247248
+ Using up to 2 cpu(s) for the stress calculation.
+ Using up to 2 cpu(s) for the symmetric stiffness/mass contributions.
+ Factoring the system of equations using the symmetric spooles solver
+ Using up to 2 cpu(s) for spooles.
+ Using up to 2 cpu(s) for the stress calculation.
+ Job finished
+"""
+
+
+def test_the_solve_stage_follows_the_log_line_by_line():
+    """Cut after each line, the log gives stages in order, their shares never going
+    back; the first 'stress calculation' line (before the factoring) is not the
+    stresses; the counts are read."""
+    lines = LOG.splitlines(keepends=True)
+    stages = [calculix.solve_stage("".join(lines[:k])) for k in range(len(lines) + 1)]
+    starts = [s.start for s in stages]
+    assert starts == sorted(starts) and starts[0] == 0.0 and starts[-1] == 1.0
+    assert stages[0].words == "starting"
+    before_factoring = calculix.solve_stage("".join(lines[:9]))
+    assert before_factoring.words == "the structure of the matrix"
+    factoring = calculix.solve_stage("".join(lines[:12]))
+    assert factoring.words == "factoring the equations" and (factoring.equations, factoring.nonzeros) == (67223, 2247248)
+    assert calculix.solve_stage("".join(lines[:13])).words == "the stresses"
+
+
+def test_the_share_moves_within_its_stage_and_never_reaches_the_next():
+    stage = calculix.solve_stage(LOG.split(" Using up to 2 cpu(s) for spooles")[0])
+    shares = [calculix.solve_share(stage, t, threads=2) for t in (0, 1, 5, 30, 1e4)]
+    assert shares[0] == stage.start and all(a < b for a, b in zip(shares, shares[1:]))
+    assert shares[-1] < stage.end

@@ -164,6 +164,12 @@ def main():
 
         Gui.runCommand("HarmonicDrive_Optimize")
         opt = __main__.hd_optimize
+        report["opt_empty_plot"] = [t.get_text() for t in opt.plot.figure.texts]
+        import freecad_harmonic.gui.dialogs as dialogs
+        progress = []
+        real_message = dialogs._Work.message
+        dialogs._Work.message = lambda self, fraction, text: (progress.append((time.perf_counter(), text)),
+                                                              real_message(self, fraction, text))
         for key, check in opt.checks.items():
             check.setChecked(key in ("omega_star", "tooth.c1"))
         opt.generations.setValue(2)
@@ -173,7 +179,11 @@ def main():
         report["opt_message"] = opt.message.text()
         report["opt_best_pairs"] = opt.best.best_row["figures"]["teeth_in_contact"] if opt.best else None
         report["opt_window"] = grab(opt, "optimize_window.png")
+        done = time.perf_counter()
+        dialogs._Work.message = real_message
+        report["opt_progress"] = [(done - t, text) for t, text in progress]  # (seconds really left, message)
         report["opt_applied"] = opt.apply()
+        report["opt_applied_message"] = opt.message.text()
         report["pairs_applied"] = drive.TeethInContact
         doc.undo()
         doc.recompute()
@@ -292,9 +302,21 @@ def main():
         report["report_view_before_stress"] = report_view_text()
         # the stress command's run (coarse here to keep CI short; the command runs the default mesh)
         import freecad_harmonic.gui.stress as hd_stress
+        bar = []
+        real_analyse = hd_stress.fem.analyse
+
+        def watched(doc_, design, result, curve, settings, workdir, progress=None, cancelled=None):
+            def seen(fraction, stage):
+                bar.append((fraction, stage))
+                return progress(fraction, stage)
+            return real_analyse(doc_, design, result, curve, settings, workdir, seen, cancelled)
+
+        hd_stress.fem.analyse = watched
         t = time.perf_counter()
         figures = hd_stress.run(drive, mesh="coarse")
         report["stress_s"] = time.perf_counter() - t
+        hd_stress.fem.analyse = real_analyse
+        report["stress_bar"] = bar
         report["stress_vm"] = figures["von_mises"]["value"] if figures else None
         analysis = doc.getObject("FlexsplineStress")
         report["stress_group"] = sorted(o.TypeId for o in analysis.Group) if analysis else []

@@ -6,6 +6,7 @@ edits through the task panel (omega* = 1.2, accept, undo), enters a bad value, r
 animation frames and saves screenshots; this test reads what it wrote."""
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -112,6 +113,11 @@ def test_stress_command_shows_the_result_pipeline(session):
     assert session["stress_safety"] > 1
     assert session["stress_drive_status"].startswith("ok")
     assert non_background(session["view_stress"]) > 0.02
+    # the bar moves while CalculiX solves, with its own stages in words
+    solving = [(f, s) for f, s in session["stress_bar"] if s.startswith("solving (CalculiX): ")]
+    shares = [f for f, _ in solving]
+    assert shares == sorted(shares) and len(set(shares)) >= 5 and shares[-1] > 0.5, solving[-5:]
+    assert any("factoring the equations" in s for _, s in solving)
 
 
 def test_the_panel_fits_the_dock_and_shows_the_verdict_first(session):
@@ -166,9 +172,14 @@ def test_a_bad_property_is_one_line_the_error_icon_and_the_shape_kept(session):
 
 
 def test_the_new_drive_is_in_view(session):
-    """After the Harmonic drive command the 3D view shows the drive (fitted), before
-    anything else touches the view."""
-    assert non_background(session["view_created"]) > 0.05
+    """After the Harmonic drive command the 3D view shows the drive fitted (its
+    picture spans most of the view), before anything else touches the view."""
+    from matplotlib.image import imread
+    img = imread(session["view_created"])[..., :3]
+    drawn = np.any(np.abs(img - img[0, 0]) > 0.1, axis=-1)
+    rows, cols = np.nonzero(drawn)
+    assert drawn.mean() > 0.01
+    assert (rows.max() - rows.min()) / img.shape[0] > 0.5 or (cols.max() - cols.min()) / img.shape[1] > 0.5
 
 
 def test_the_export_command_adds_the_chosen_type_and_remembers_it(session):
@@ -187,6 +198,17 @@ def test_optimiser_applies_in_one_undo_step(session):
     assert session["opt_best_pairs"] >= session["pairs_before"]
     assert session["opt_applied"] is True and session["pairs_applied"] == pytest.approx(session["opt_best_pairs"])
     assert session["pairs_undo"] == pytest.approx(session["pairs_before"])
+    assert session["opt_applied_message"].startswith("Applied to HarmonicDrive: ") and "Undo" in session[
+        "opt_applied_message"]
+    assert session["opt_empty_plot"] and session["opt_empty_plot"][0].startswith("Run to see")
+    # an honest time left: past the first third of the run, within a factor 3 (or 3 s) of the time it took
+    progress = session["opt_progress"]
+    assert progress and all("s left" in text for _, text in progress)
+    run = progress[0][0]
+    for really, text in progress:
+        said = float(re.search(r"about (\d+) s left", text).group(1))
+        if really < 2 * run / 3:
+            assert really / 3 - 3 <= said <= 3 * really + 3, (said, really, text)
 
 
 @pytest.mark.parametrize("key", ["view_drive", "view_bodies", "view_animation", "panel", "panel_bad",
