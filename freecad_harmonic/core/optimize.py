@@ -263,8 +263,9 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
 
     def time_left(k, elapsed):
         """The time left at the recent pace (the last few batches, not the mean since the
-        start): the evolution's designs run side by side on the pool, the polish's one
-        after another (each then takes the pool's width times as long)."""
+        start): the evolution's designs run side by side on the pool (it runs all its
+        generations: tol 0), the polish's one after another (each then takes the pool's
+        width times as long; the polish may stop early, so its figure is a bound)."""
         marks = state["marks"]
         marks.append((elapsed, k))
         del marks[:-8]
@@ -275,7 +276,9 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
             left = max(total - polish_n - k, 0) * pace + polish_n * pace * width
         else:
             left = max(total - k, 0) * pace
-        return f"about {left:.0f} s left" + (" (polishing the best)" if state["phase"] == "polish" else "")
+        if state["phase"] == "polish":  # Nelder-Mead may stop before its last design: a bound
+            return f"at most about {left:.0f} s left (polishing the best)"
+        return f"about {left:.0f} s left"
 
     def generation(xk, convergence=None):
         best = min(seen.values(), key=lambda v: v[0])

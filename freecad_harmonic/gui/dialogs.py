@@ -379,10 +379,23 @@ class MeshingAnimation(QtGui.QDialog):
         self.slider.setRange(0, 3600)
         self.slider.valueChanged.connect(lambda v: self.show_angle(v / 10.0))
         layout.addWidget(self.slider)
+        self.readout = QtGui.QLabel("")
+        layout.addWidget(self.readout)
         self.timer = QtCore.QTimer(self)
         self.timer.timeout.connect(self.step)
         self.angle = 0.0
         self.show_angle(0.0)
+        self._corner()
+
+    def _corner(self):
+        """Sit in the main window's lower left corner, off the model in the middle of
+        the 3D view."""
+        main = Gui.getMainWindow()
+        if main is None:
+            return
+        frame = main.frameGeometry()
+        hint = self.sizeHint()
+        self.move(frame.left() + 40, frame.bottom() - hint.height() - 80)
 
     def _placement(self, coin):
         t = coin.SoTransform()
@@ -393,7 +406,12 @@ class MeshingAnimation(QtGui.QDialog):
         return t
 
     def show_angle(self, angle):
+        from ..core.flexspline import output_turn
+
         self.angle = angle
+        self.readout.setText(f"wave generator at {angle:.1f}° (its major axis, clockwise from +Y); "
+                             f"flexspline turned {output_turn(self.result.design, angle):+.3f}° "
+                             "(right hand about +Z, circular spline fixed)")
         ring, tube = self.geometry.flexspline(angle)
         self.ring.move(ring)
         if self.tube is not None:

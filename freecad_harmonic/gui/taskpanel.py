@@ -12,6 +12,7 @@ Numbers: a decimal comma is a decimal point (never a thousands separator). Enter
 checks the fields and refreshes the preview; OK applies every changed property in one
 undo step (cad.schema.apply), Cancel leaves the drive as it was.
 """
+import html
 import os
 import re
 
@@ -427,7 +428,7 @@ class HarmonicDriveTaskPanel:
         f = result.figures
         verdict = result.verdict()
         colour = VERDICT_COLOURS.get(verdict.overall, "#000000")
-        items = "".join(f"<li>{finding.text}</li>" for finding in verdict.findings)
+        items = "".join(f"<li>{html.escape(finding.text)}</li>" for finding in verdict.findings)
         self.verdict.setText(f"<b style='color:{colour}'>Verdict: {verdict.overall}</b>"
                              + (f"<ul style='margin-left:-20px'>{items}</ul>" if items else
                                 "<br>every figure within its threshold"))

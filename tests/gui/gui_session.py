@@ -204,6 +204,10 @@ def main():
             QtGui.QApplication.processEvents()
         report["fps"] = 10 / (time.perf_counter() - t)
         report["anim_angle"] = anim.angle
+        report["anim_readout"] = anim.readout.text()
+        view = Gui.getMainWindow().centralWidget()
+        centre = view.mapToGlobal(view.rect().center())
+        report["anim_over_centre"] = anim.frameGeometry().contains(centre)
         report["view_animation"] = shot3d("view_animation.png")
         anim.done(0)
         step("animation")

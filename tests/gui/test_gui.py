@@ -130,6 +130,7 @@ def test_the_panel_fits_the_dock_and_shows_the_verdict_first(session):
     assert shown >= needed  # the rows are not squeezed: the task view scrolls
     # omega* 1.2 typed: few pairs on the flanks, a warning with its finding in words
     assert "Verdict: warnings" in session["panel_verdict"] and "<li>small contact zone" in session["panel_verdict"]
+    assert "&lt; 20 pairs</li>" in session["panel_verdict"]  # the threshold shown, not eaten as a tag
 
 
 def test_the_panel_marks_every_bad_field_reads_a_decimal_comma_and_takes_a_points_file(session):
@@ -160,6 +161,9 @@ def test_omega_study_and_animation(session):
     assert session["study_rows"] == 3 and set(session["study_verdicts"]) <= {"good", "warnings", "fails"}
     assert session["study_verdicts"][1] == session["drive_verdict"] == "good"  # omega* = 1 is the drive itself
     assert session["anim_angle"] == pytest.approx(10.0)
+    # the angle shown, with the flexspline's turn: (Z_R - Z_F) / Z_F = 2 / 200 of the angle, right hand
+    assert session["anim_readout"].startswith("wave generator at 10.0°") and "turned +0.100°" in session["anim_readout"]
+    assert session["anim_over_centre"] is False  # the dialog is off the middle of the 3D view
     for name in ("study.csv", "study.png", "export.step", "export.dxf", "export.svg", "export.csv"):
         assert os.path.getsize(os.path.join(session["_out"], name)) > 0
 
@@ -208,7 +212,9 @@ def test_optimiser_applies_in_one_undo_step(session):
     for really, text in progress:
         said = float(re.search(r"about (\d+) s left", text).group(1))
         if really < 2 * run / 3:
-            assert really / 3 - 3 <= said <= 3 * really + 3, (said, really, text)
+            assert really / 3 - 3 <= said, (said, really, text)  # never much too short
+            if "at most" not in text:  # the polish may stop early: its figure is a bound
+                assert said <= 3 * really + 3, (said, really, text)
 
 
 @pytest.mark.parametrize("key", ["view_drive", "view_bodies", "view_animation", "panel", "panel_bad",
