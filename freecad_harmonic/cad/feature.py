@@ -121,7 +121,14 @@ class HarmonicDrive:
             dims = body_dimensions(obj)
             key = (id(result), progress, obj.FlexsplineDeformed, width, dims, own)
             if getattr(self, "_fs_key", None) != key:
-                shape, obj.FlexsplineVolume = self.flexspline_shape(obj, result, progress, obj.FlexsplineDeformed)
+                # the volume does not change with the angle (rigid teeth on the rim's offset
+                # curve: measured 2e-14 apart at 0 and 10 deg): computed once per body
+                same_body = getattr(self, "_fs_key", None) is not None and self._fs_key[:1] + self._fs_key[2:] \
+                    == key[:1] + key[2:]
+                shape, volume = self.flexspline_shape(obj, result, progress, obj.FlexsplineDeformed,
+                                                      volume=not same_body)
+                if volume is not None:
+                    obj.FlexsplineVolume = volume
                 if own:  # take the flexspline's own turn out: an assembly joint gives it back
                     turn = output_turn(d, value(obj, "WaveGeneratorAngle"))
                     m = App.Matrix()
@@ -295,13 +302,17 @@ class HarmonicDrive:
             return self.refuse(obj, str(exc))
         note = update_sketch(obj, result)
         adopt_all(obj)
-        solid = shapes.circular_spline(result.pieces, d.z_circular, outer, built_width(obj, d))
-        problem = shapes.solid_problem(solid)
-        if problem:
-            return self.refuse(obj, f"circular spline: {problem}; nothing was changed")
-        obj.CircularSplineVolume = shapes.prism_volume(solid, built_width(obj, d))
-        solid.Placement = obj.Placement
-        obj.Shape = solid
+        width = built_width(obj, d)
+        built = getattr(self, "_cs", None)  # (result, outer, width): the solid of that is obj.Shape
+        if not (built and built[0] is result and built[1:] == (outer, width) and not obj.Shape.isNull()):
+            solid = shapes.circular_spline(result.pieces, d.z_circular, outer, width)
+            problem = shapes.solid_problem(solid)
+            if problem:
+                return self.refuse(obj, f"circular spline: {problem}; nothing was changed")
+            obj.CircularSplineVolume = shapes.prism_volume(solid, width)
+            solid.Placement = obj.Placement
+            obj.Shape = solid
+            self._cs = (result, outer, width)
         self._dynamic_spline(obj, result, outer)
         self._bodies(obj, result)
         if obj.CheckInterference:
@@ -323,6 +334,15 @@ class HarmonicDrive:
     def _load(self, obj, result, outer):
         """The load figures (LOAD_OUTPUTS) at LoadTorque; a note when they cannot be had."""
         torque = getattr(obj, "LoadTorque", LOAD_TORQUE)
+        key = (result, torque, outer, built_width(obj, result.design))
+        done = getattr(self, "_load_done", None)
+        if done is not None and done[0][0] is result and done[0][1:] == key[1:]:
+            return done[1]  # the same mesh at the same torque: its figures are set already
+        note = self._load_figures(obj, result, outer, torque)
+        self._load_done = (key, note)
+        return note
+
+    def _load_figures(self, obj, result, outer, torque):
         try:
             if not (math.isfinite(torque) and 0 <= torque <= 1e6):
                 raise DesignError("LoadTorque", f"{torque!r}: allowed 0 to 1e6 N m")

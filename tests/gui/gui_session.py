@@ -78,6 +78,20 @@ def main():
         doc.recompute()
         report["bad_property"]["icon_after"] = os.path.basename(drive.ViewObject.Proxy.getIcon())
         step("bad property")
+        # saved, closed and opened again: the same drive, its view provider and colour, no Report view line
+        saved = os.path.join(OUT, "reopen.FCStd")
+        doc.saveAs(saved)
+        App.closeDocument(doc.Name)
+        QtGui.QApplication.processEvents()
+        doc = App.openDocument(saved)
+        drive = doc.getObject("HarmonicDrive")
+        doc.recompute()
+        QtGui.QApplication.processEvents()
+        report["reopened"] = {"status": drive.Status, "proxy": type(drive.Proxy).__name__,
+                              "view": type(drive.ViewObject.Proxy).__name__,
+                              "colour": list(drive.ViewObject.ShapeColor[:3]), "volume": drive.Shape.Volume}
+        report["view_reopened"] = shot3d("view_reopened.png")
+        step("reopen")
 
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(drive)

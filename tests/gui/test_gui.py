@@ -175,6 +175,14 @@ def test_a_bad_property_is_one_line_the_error_icon_and_the_shape_kept(session):
     assert bad["volume"] == pytest.approx(session["v0"])
 
 
+def test_a_saved_drive_reopens_live_and_in_its_colour(session):
+    r = session["reopened"]
+    assert r["status"].startswith("ok") and r["proxy"] == "HarmonicDrive" and r["view"] == "ViewProviderHarmonicDrive"
+    assert r["colour"] == pytest.approx([0.55, 0.60, 0.68], abs=0.01)  # not drawn white
+    assert r["volume"] == pytest.approx(session["v0"], rel=1e-9)
+    assert non_background(session["view_reopened"]) > 0.02
+
+
 def test_the_new_drive_is_in_view(session):
     """After the Harmonic drive command the 3D view shows the drive fitted (its
     picture spans most of the view), before anything else touches the view."""
