@@ -85,9 +85,11 @@ def main():
         QtGui.QApplication.processEvents()
         doc = App.openDocument(saved)
         drive = doc.getObject("HarmonicDrive")
+        restored = drive.Status
+        drive.touch()  # the user's Recompute
         doc.recompute()
         QtGui.QApplication.processEvents()
-        report["reopened"] = {"status": drive.Status, "proxy": type(drive.Proxy).__name__,
+        report["reopened"] = {"restored": restored, "status": drive.Status, "proxy": type(drive.Proxy).__name__,
                               "view": type(drive.ViewObject.Proxy).__name__,
                               "colour": list(drive.ViewObject.ShapeColor[:3]), "volume": drive.Shape.Volume}
         report["view_reopened"] = shot3d("view_reopened.png")

@@ -177,7 +177,7 @@ def test_a_bad_property_is_one_line_the_error_icon_and_the_shape_kept(session):
 
 def test_a_saved_drive_reopens_live_and_in_its_colour(session):
     r = session["reopened"]
-    assert r["status"].startswith("ok") and r["proxy"] == "HarmonicDrive" and r["view"] == "ViewProviderHarmonicDrive"
+    assert r["restored"] == "restored: recompute to refresh" and r["status"].startswith("ok") and r["proxy"] == "HarmonicDrive" and r["view"] == "ViewProviderHarmonicDrive"
     assert r["colour"] == pytest.approx([0.55, 0.60, 0.68], abs=0.01)  # not drawn white
     assert r["volume"] == pytest.approx(session["v0"], rel=1e-9)
     assert non_background(session["view_reopened"]) > 0.02
