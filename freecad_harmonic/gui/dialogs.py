@@ -439,10 +439,17 @@ class MeshingAnimation(QtGui.QDialog):
 def export_to(obj, path):
     """Export by extension (cad.exports): .dxf/.svg/.csv the bore, .step/.stl the
     circular spline. A file that cannot be written is one line in the Report view and a
-    message box, no traceback; returns the path, or None."""
+    message box, no traceback; returns the path, or None. The status bar says what is
+    written (a STEP or STL of a large drive takes a few seconds)."""
+    bar = Gui.getMainWindow().statusBar()
+    bar.showMessage(f"Exporting {obj.Label} to {path} ...")
+    QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
     try:
-        return exports.export(obj, path)
+        done = exports.export(obj, path)
+        bar.showMessage(f"Exported {obj.Label} to {path}", 8000)
+        return done
     except (DesignError, OSError) as exc:
+        bar.clearMessage()
         text = f"{obj.Label}: {exc}"
         App.Console.PrintError(text + "\n")
         box = QtGui.QMessageBox(QtGui.QMessageBox.Warning, "Export harmonic drive", text, QtGui.QMessageBox.Ok,
@@ -450,3 +457,5 @@ def export_to(obj, path):
         box.setAttribute(QtCore.Qt.WA_DeleteOnClose)
         box.open()  # window-modal, without blocking the caller (a macro, a script)
         return None
+    finally:
+        QtGui.QApplication.restoreOverrideCursor()
