@@ -26,7 +26,8 @@ App::Part, without joints.
 import FreeCAD as App
 
 from . import freecad_path
-from .feature import body, value
+from .children import body
+from .schema import value
 
 #: names of the assembly's members (a pancake drive's dynamic spline also)
 LINKS = (("CircularSplineLink", None), ("WaveGeneratorLink", "WaveGeneratorBody"),

@@ -12,7 +12,7 @@ import Part
 
 from ..core.flexspline import place_points, tooth_poses
 from ..core.kinematics import wave_generator
-from . import feature
+from . import children, feature
 
 #: the faces stand this far (mm) in front of the circular spline's front face
 LIFT = 0.01
@@ -42,7 +42,7 @@ def make(drive):
         obj.Label = f"{drive.Label} tooth loads"
         obj.addProperty("App::PropertyFloatList", "ToothForces", "Load", "force of each tooth's pair (N)")
         obj.addProperty("App::PropertyFloat", "LoadTorque", "Load", "torque of the forces (N m)")
-        feature.adopt(drive, obj)
+        children.adopt(drive, obj)
     obj.Shape = tooth_faces(result.design, result.outline, feature.built_width(drive, result.design) + LIFT)
     obj.Placement = drive.Placement
     obj.ToothForces = list(drive.ToothForces)

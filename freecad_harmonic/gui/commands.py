@@ -86,7 +86,7 @@ class CreateHarmonicDrive(_Command):
                                      f"drive is placed beside Body {body.Label!r}, {where}\n")
         if part is not None:
             Gui.doCommand(f"App.ActiveDocument.getObject({part.Name!r}).addObject(drive)")
-            Gui.doCommand("freecad_harmonic.cad.feature.adopt_all(drive)")
+            Gui.doCommand("freecad_harmonic.cad.children.adopt_all(drive)")
         App.ActiveDocument.commitTransaction()
         Gui.doCommand("App.ActiveDocument.recompute()")
         Gui.doCommand("Gui.SendMsgToActiveView('ViewFit')")  # the new drive in view

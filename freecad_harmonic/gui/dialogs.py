@@ -4,7 +4,7 @@ import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
-from ..cad import exports, feature, schema
+from ..cad import children, exports, feature, schema
 from ..core import study
 from ..core.errors import DesignError
 from ..report import files, plots
@@ -359,7 +359,7 @@ class MeshingAnimation(QtGui.QDialog):
         Gui.ActiveDocument.ActiveView.getSceneGraph().addChild(self.root)
         self.hidden = []
         for prop in ("FlexsplineBody", "WaveGeneratorBody"):
-            child = feature.body(obj, prop)
+            child = children.body(obj, prop)
             if child is not None and child.ViewObject.Visibility:
                 child.ViewObject.Visibility = False
                 self.hidden.append(child)

@@ -330,7 +330,7 @@ class HarmonicDriveTaskPanel:
         if form == "custom":
             sketch = self.obj.Document.getObject(self.custom_sketch.itemData(self.custom_sketch.currentIndex()) or "")
             if sketch is not None:
-                from ..cad.feature import sketch_points
+                from ..cad.toothsketch import sketch_points
                 tooth["points"] = sketch_points(sketch)
             elif self.custom_file.text():
                 tooth["file"] = self.custom_file.text()

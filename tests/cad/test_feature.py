@@ -9,7 +9,7 @@ from .conftest import freecad
 
 App = freecad()
 
-from freecad_harmonic.cad import feature
+from freecad_harmonic.cad import feature, toothsketch
 
 
 def polygon_area(points):
@@ -77,7 +77,7 @@ def test_tooth_count_from_faces(drive):
 
 def test_sketch_bspline_matches_profile(drive):
     result = drive.Proxy.result(drive)
-    sketch = feature.tooth_space_sketch(drive)
+    sketch = toothsketch.tooth_space_sketch(drive)
     import Part
     edges = sketch.Shape.Edges
     splines = sum(type(p).__name__ == "Flank" and p.curve.degree > 1 for p in result.pieces)
@@ -260,7 +260,7 @@ def test_sharp_custom_tooth_gives_a_valid_solid_with_split_flanks(doc, tmp_path)
     assert drive.Status == "ok", drive.Status
     assert drive.Shape.isValid() and len(drive.Shape.Solids) == 1
     result = drive.Proxy.result(drive)
-    splines = [e for e in feature.tooth_space_sketch(drive).Shape.Edges if "BSpline" in type(e.Curve).__name__]
+    splines = [e for e in toothsketch.tooth_space_sketch(drive).Shape.Edges if "BSpline" in type(e.Curve).__name__]
     assert len(splines) == len(result.pieces) - 2 > 2  # one edge per smooth flank piece
     assert drive.MinClearance.Value == pytest.approx(result.figures["min_clearance"], rel=1e-9)
     assert drive.MinClearance.Value > 0
@@ -298,7 +298,7 @@ def test_children_live_in_the_drives_part_and_move_with_it(doc):
 
 def test_generated_sketch_is_marked_and_edits_are_reported(drive):
     import Part
-    sketch = feature.tooth_space_sketch(drive)
+    sketch = toothsketch.tooth_space_sketch(drive)
     assert "generated" in sketch.Label2 and sketch.getEditorMode("Geometry") == ["ReadOnly"]
     sketch.addGeometry(Part.LineSegment(App.Vector(0, 0, 0), App.Vector(1, 1, 0)), False)
     sketch.recompute()
