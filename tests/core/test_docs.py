@@ -101,3 +101,20 @@ def test_the_blank_test_sees_a_white_picture(tmp_path):
     white[20:40, 30:50] = 0.2
     matplotlib.image.imsave(tmp_path / "square.png", white)
     assert blank(str(tmp_path / "white.png")) and not blank(str(tmp_path / "square.png"))
+
+
+def test_no_paragraph_is_written_twice():
+    """One source for every fact: no paragraph of the README or docs/ (200 characters
+    or more, code blocks and tables aside) appears twice."""
+    seen, twice = {}, []
+    for page in PAGES:
+        text = open(os.path.join(ROOT, page), encoding="utf-8").read()
+        text = re.sub(r"```.*?```", "", text, flags=re.S)
+        for para in text.split("\n\n"):
+            para = para.strip()
+            if len(para) < 200 or para.startswith("|"):
+                continue
+            if para in seen:
+                twice.append(f"{page} and {seen[para]}: {para[:60]}")
+            seen.setdefault(para, page)
+    assert not twice, twice
