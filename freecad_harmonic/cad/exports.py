@@ -60,11 +60,11 @@ def export(obj, path):
                           + ", ".join(FORMATS) + " (" + ", ".join(sorted({w for _, w, _ in FORMATS.values()})) + ")")
     result = obj.Proxy.result(obj)
     d = result.design
-    if ext in (".dxf", ".svg", ".csv"):
+    if ext == ".dxf":  # the exact tooth-space curves
+        profile_export.write_dxf(path, result.pieces, d.z_circular, obj.Shape.BoundBox.XMax)
+    elif ext in (".svg", ".csv"):  # the bore as points
         bore = profile_export.bore_points(result.profile, d.z_circular)
-        if ext == ".dxf":
-            profile_export.write_dxf(path, result.pieces, d.z_circular, obj.Shape.BoundBox.XMax)
-        elif ext == ".svg":
+        if ext == ".svg":
             profile_export.write_svg(path, bore, obj.Shape.BoundBox.XMax)
         else:
             profile_export.write_csv(path, bore)

@@ -125,12 +125,12 @@ class HarmonicDrive:
             if getattr(self, "_fs_key", None) != key:
                 # the volume does not change with the angle (rigid teeth on the rim's offset
                 # curve: measured 2e-14 apart at 0 and 10 deg): computed once per body
-                same_body = getattr(self, "_fs_key", None) is not None and self._fs_key[:1] + self._fs_key[2:] \
-                    == key[:1] + key[2:]
+                same_body = self._kept("_fs_body", result, obj.FlexsplineDeformed, width, dims, own)
                 shape, volume = self.flexspline_shape(obj, result, progress, obj.FlexsplineDeformed,
                                                       volume=not same_body)
                 if volume is not None:
                     obj.FlexsplineVolume = volume
+                    self._fs_body = (result, obj.FlexsplineDeformed, width, dims, own)
                 if own:  # take the flexspline's own turn out: an assembly joint gives it back
                     turn = output_turn(d, value(obj, "WaveGeneratorAngle"))
                     m = App.Matrix()
@@ -280,6 +280,12 @@ class HarmonicDrive:
         self._cache = (key, result)
         return result
 
+    def _kept(self, slot, result, *inputs):
+        """True when ``slot`` holds this engine result (the same object: results are not
+        compared by value) and the same other inputs: what was built from them stands."""
+        kept = getattr(self, slot, None)
+        return kept is not None and kept[0] is result and kept[1:] == inputs
+
     @staticmethod
     def refuse(obj, text):
         """Bad input: one line in the Report view (``<label>: <parameter>: <why and the
@@ -305,8 +311,7 @@ class HarmonicDrive:
         note = update_sketch(obj, result)
         adopt_all(obj)
         width = built_width(obj, d)
-        built = getattr(self, "_cs", None)  # (result, outer, width): the solid of that is obj.Shape
-        if not (built and built[0] is result and built[1:] == (outer, width) and not obj.Shape.isNull()):
+        if not (self._kept("_cs", result, outer, width) and not obj.Shape.isNull()):  # else obj.Shape is it
             solid = shapes.circular_spline(result.pieces, d.z_circular, outer, width)
             problem = shapes.solid_problem(solid)
             if problem:
@@ -336,13 +341,12 @@ class HarmonicDrive:
     def _load(self, obj, result, outer):
         """The load figures (LOAD_OUTPUTS) at LoadTorque; a note when they cannot be had."""
         torque = getattr(obj, "LoadTorque", LOAD_TORQUE)
-        key = (result, torque, outer, built_width(obj, result.design))
-        done = getattr(self, "_load_done", None)
-        if done is not None and done[0][0] is result and done[0][1:] == key[1:]:
-            return done[1]  # the same mesh at the same torque: its figures are set already
-        note = self._load_figures(obj, result, outer, torque)
-        self._load_done = (key, note)
-        return note
+        width = built_width(obj, result.design)
+        if self._kept("_load_inputs", result, torque, outer, width):
+            return self._load_note  # the same mesh at the same torque: its figures are set already
+        self._load_note = self._load_figures(obj, result, outer, torque)
+        self._load_inputs = (result, torque, outer, width)
+        return self._load_note
 
     def _load_figures(self, obj, result, outer, torque):
         try:

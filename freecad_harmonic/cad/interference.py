@@ -20,8 +20,7 @@ import numpy as np
 import FreeCAD as App
 import Part
 
-from ..core import coning
-from ..core import flexspline
+from ..core import coning, flexspline
 from ..core.flexspline import place_points, tooth_poses
 from ..core.kinematics import wave_generator
 from .shapes import bspline
@@ -145,7 +144,8 @@ def check(circular_spline, design, result, rows, tooth_curve, angle_deg, win=Non
     win = win or windows(circular_spline, 0.005 * design.module)
     width = circular_spline.BoundBox.ZLength
     rear = design.length - design.face_width  # z of the levels from the ring's rear end
-    levels = [(zeta - rear, omega, outline) for zeta, omega, outline in flexspline.tooth_ring_levels(design, result, rows)]
+    levels = [(zeta - rear, omega, outline)
+              for zeta, omega, outline in flexspline.tooth_ring_levels(design, result, rows)]
     if not rows and design.body_type not in coning.CONED:
         levels = levels[:1]  # a ring: the same section all along its width
     out, best = [], (0.0, None, 0.0)

@@ -259,19 +259,27 @@ def value(obj, name):
     return v.Value if hasattr(v, "Value") else v
 
 
+def design_of(read, form):
+    """The design dict of the engine keys and ``form``'s tooth parameters, each read as
+    ``read(property name)`` (a drive's property, or a task-panel field); the custom
+    tooth's inputs are the caller's."""
+    data, tooth = {}, {"form": form}
+    for name, _, _, path in design_properties():
+        if path[0] != "tooth":
+            data[path[0]] = read(name)
+        elif path[1] == form:
+            tooth[path[2]] = float(read(name))
+    data["tooth"] = tooth
+    return data
+
+
 def design_dict(obj, sketch_points=None):
     """The design dict of a drive's properties (the inverse of
     :func:`properties_from_design`); a custom tooth's points come from CustomSketch
     (read by ``sketch_points(sketch)``), CustomPointList or the file CustomPoints."""
-    data = {}
     form = obj.ToothForm
-    tooth = {"form": form}
-    for name, _, _, path in design_properties():
-        if path[0] == "tooth":
-            if path[1] == form:
-                tooth[path[2]] = float(value(obj, name))
-        else:
-            data[path[0]] = value(obj, name)
+    data = design_of(lambda name: value(obj, name), form)
+    tooth = data["tooth"]
     if form == "custom":
         if getattr(obj, "CustomSketch", None) is not None and sketch_points is not None:
             tooth["points"] = sketch_points(obj.CustomSketch)
@@ -281,7 +289,6 @@ def design_dict(obj, sketch_points=None):
                 tooth["mirror"] = True
         else:
             tooth["file"] = obj.CustomPoints
-    data["tooth"] = tooth
     return data
 
 

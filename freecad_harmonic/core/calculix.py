@@ -10,9 +10,10 @@ saved as UNV.
 
 CalculiX (:func:`inject`): the node set and *TRANSFORM of the bore go before the first
 *STEP, the bore's boundary lines at the end of the last step. Its log, written line by
-line, says where it is (:func:`solve_stage`, :func:`solve_share`: the progress bar). Its ASCII result file
-(.frd, :func:`read_frd_stress`): block " -4  STRESS", one " -1" record per node, the
-node id in columns 4-13 and six 12-column values xx, yy, zz, xy, yz, zx.
+line, says where it is (:func:`solve_stage`, :func:`solve_share`: the progress bar).
+Its ASCII result file (.frd, :func:`read_frd_stress`): block " -4  STRESS", one " -1"
+record per node, the node id in columns 4-13 and six 12-column values xx, yy, zz, xy,
+yz, zx.
 """
 import math
 from collections import namedtuple
@@ -103,8 +104,6 @@ def mid_plane_triangles(inp_path, ids, xyz, z=0.0):
     return np.vstack(tri)
 
 
-
-
 #: CalculiX's log lines, in the order it writes them, and the share of the solve each
 #: starts (the second "for the stress calculation" follows the factoring: the stresses)
 MILESTONES = [("STEP", 0.02, "reading the model"),
@@ -125,14 +124,13 @@ def solve_stage(text):
     """Where CalculiX is, from its log so far (run line-buffered): Stage(start, end
     share of the solve, what it does in words, equations, nonzero entries; None until
     printed)."""
-    at = 0  # the milestone reached, searched in order (the stress line comes twice)
-    pos = 0
+    at, pos = -1, 0  # the milestone reached, searched in order (the stress line comes twice)
     for k, (marker, _, _) in enumerate(MILESTONES):
         found = text.find(marker, pos)
         if found < 0:
             break
         at, pos = k, found + len(marker)
-    if at == 0 and text.find(MILESTONES[0][0]) < 0:
+    if at < 0:
         return Stage(0.0, MILESTONES[0][1], "starting", None, None)
     numbers = {}
     for name, label in (("equations", "number of equations"),

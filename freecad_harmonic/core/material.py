@@ -24,5 +24,4 @@ PARAMS = (
 )
 
 #: (E MPa, nu) of the default material
-STEEL = (PARAMS[0].default, PARAMS[1].default)
-assert (PARAMS[0].key, PARAMS[1].key) == ("youngs_modulus", "poisson_ratio")
+STEEL = tuple(next(p.default for p in PARAMS if p.key == key) for key in ("youngs_modulus", "poisson_ratio"))

@@ -271,14 +271,9 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
         del marks[:-8]
         t0, k0 = marks[0]
         pace = (elapsed - t0) / (k - k0) if k > k0 else elapsed / max(k, 1)  # s per design
-        if state["phase"] == "evolution":
-            width = runner.parallel if runner is not None else 1
-            left = max(total - polish_n - k, 0) * pace + polish_n * pace * width
-        else:
-            left = max(total - k, 0) * pace
         if state["phase"] == "polish":  # Nelder-Mead may stop before its last design: a bound
-            return f"at most about {left:.0f} s left (polishing the best)"
-        return f"about {left:.0f} s left"
+            return f"at most about {max(total - k, 0) * pace:.0f} s left (polishing the best)"
+        return f"about {max(total - polish_n - k, 0) * pace + polish_n * pace * runner.parallel:.0f} s left"
 
     def generation(xk, convergence=None):
         best = min(seen.values(), key=lambda v: v[0])

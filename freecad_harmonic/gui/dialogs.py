@@ -7,6 +7,7 @@ from PySide import QtCore, QtGui
 from ..cad import children, exports, feature, schema
 from ..core import study
 from ..core.errors import DesignError
+from ..core.flexspline import output_turn
 from ..report import files, plots
 from .plotwidget import PlotWidget
 
@@ -406,8 +407,6 @@ class MeshingAnimation(QtGui.QDialog):
         return t
 
     def show_angle(self, angle):
-        from ..core.flexspline import output_turn
-
         self.angle = angle
         self.readout.setText(f"wave generator at {angle:.1f}° (its major axis, clockwise from +Y); "
                              f"flexspline turned {output_turn(self.result.design, angle):+.3f}° "

@@ -318,17 +318,16 @@ class HarmonicDriveTaskPanel:
     def form_name(self):
         return self.tooth_form.itemData(self.tooth_form.currentIndex())
 
+    def chosen_sketch(self):
+        """The sketch picked for a custom tooth, or None."""
+        return self.obj.Document.getObject(self.custom_sketch.itemData(self.custom_sketch.currentIndex()) or "")
+
     def design_dict(self):
         form = self.form_name()
-        data, tooth = {}, {"form": form}
-        for name, (widget, param, path) in self.fields.items():
-            if path[0] == "tooth":
-                if path[1] == form:
-                    tooth[path[2]] = self._read(widget, param)
-            else:
-                data[path[0]] = self._read(widget, param)
+        data = schema.design_of(lambda name: self._read(*self.fields[name][:2]), form)
+        tooth = data["tooth"]
         if form == "custom":
-            sketch = self.obj.Document.getObject(self.custom_sketch.itemData(self.custom_sketch.currentIndex()) or "")
+            sketch = self.chosen_sketch()
             if sketch is not None:
                 from ..cad.toothsketch import sketch_points
                 tooth["points"] = sketch_points(sketch)
@@ -339,15 +338,13 @@ class HarmonicDriveTaskPanel:
             else:
                 tooth.update({k: v for k, v in self.obj.Proxy.design_dict(self.obj)["tooth"].items()
                               if k in ("points", "mirror")})
-        data["tooth"] = tooth
         return data
 
     def custom_properties(self):
         """The custom tooth's inputs as properties (applied with the rest on OK)."""
         if self.form_name() != "custom":
             return {}
-        sketch = self.obj.Document.getObject(self.custom_sketch.itemData(self.custom_sketch.currentIndex()) or "")
-        out = {"CustomSketch": sketch, "CustomPoints": self.custom_file.text(),
+        out = {"CustomSketch": self.chosen_sketch(), "CustomPoints": self.custom_file.text(),
                "CustomMirror": self.custom_mirror.isChecked()}
         if self.custom_file.text():
             out["CustomPointList"] = []  # the file replaces inline points
