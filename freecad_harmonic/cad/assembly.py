@@ -10,9 +10,10 @@ from +Y) is -psi_WG, so the flexspline's deformation follows the input.
 FreeCAD 1.0 (Mod/Assembly): an Assembly::AssemblyObject holding App::Links to the
 circular spline (the drive), the wave generator and the flexspline bodies (built in
 their own frames: BodyFrames = "own"), a grounded joint on the circular spline and a
-revolute joint about the drive's axis for each moving part. The input is the wave
-generator's turn on its revolute joint (its link's placement: drag it in the GUI, or
-:func:`turn`). The coupling is an expression on the flexspline link's placement, not
+revolute joint about the drive's axis for each moving part. The input is the drive's
+WaveGeneratorAngle (= -psi_WG, kept as typed: 360 deg is a turn, not 0; or
+:func:`turn`): the wave generator's and the flexspline's links follow it by
+expressions. The coupling is an expression on the flexspline link's placement, not
 1.0's Gears joint: that joint relates the orbit of one part's centre about the other
 to its spin, so it has no meaning for coaxial parts (measured: the solver crashes on a
 coaxial Gears or Belt joint, and between parts apart it leaves the second part still).
@@ -26,6 +27,7 @@ App::Part, without joints.
 import FreeCAD as App
 
 from . import freecad_path
+from ..core.errors import DesignError
 from .children import body
 from .schema import value
 
@@ -90,15 +92,19 @@ def make_assembly(drive, name="HarmonicDriveAssembly", joints=None):
     sketch = body(drive, "ToothSpaceSketch")
     if sketch is not None and sketch.ViewObject is not None:
         sketch.ViewObject.Visibility = False
-    wg = links["WaveGeneratorLink"]
-    wg.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), -value(drive, "WaveGeneratorAngle")))
-    # one source: the wave generator's turn drives the feature and the flexspline.
-    # 1.0's solver writes placements back with either sign of the axis and angles in
-    # [0, 360): read and bind the yaw there; 0.20 has no Yaw path (and no solver)
-    psi = f"{wg.Name}.Placement.Rotation.Yaw" if joints else \
-        f"({wg.Name}.Placement.Rotation.Angle * {wg.Name}.Placement.Rotation.Axis.z)"
-    drive.setExpression("WaveGeneratorAngle", f"-{psi}")
+    # one source: the drive's WaveGeneratorAngle (= -psi), kept as typed (a placement
+    # keeps a rotation, not a count of turns: psi = 360 deg would read back as 0 and put
+    # the flexspline at 0 instead of -(Z_R - Z_F) / Z_F of a turn). It deforms the
+    # flexspline, places the wave generator's link and turns the output's at the ratio
+    # of the drive's tooth counts. (A property of the assembly cannot be the source: the
+    # assembly depends on its links, so their expressions may not read it.)
+    # 1.0's solver writes placements back with either sign of the axis: bind the yaw
+    # there; 0.20 has no Yaw path (and no solver)
     path = ".Placement.Rotation.Yaw" if joints else ".Placement.Rotation.Angle"
+    psi = f"(-{drive.Name}.WaveGeneratorAngle)"
+    wg = links["WaveGeneratorLink"]
+    wg.Placement = App.Placement()
+    wg.setExpression(path, psi)
     for name in OUTPUT:  # the dynamic spline is the output: it turns with the flexspline
         if name in links:
             links[name].Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), 0))
@@ -134,10 +140,20 @@ def solve(asm):
 
 
 def turn(asm, degrees):
-    """Turn the input: the wave generator to ``degrees`` (right hand about +Z) on its
-    revolute joint, then recompute and solve; returns the flexspline's turn (deg)."""
-    wg = member(asm, "WaveGeneratorLink")
-    wg.Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), degrees))
+    """Turn the input to ``degrees`` (right hand about +Z, any value: kept as given, the
+    drive's WaveGeneratorAngle = -degrees), recompute and solve; returns the
+    flexspline's turn (deg) as its placement holds it."""
+    drive = member(asm, "CircularSplineLink").LinkedObject
+    if any(path == "WaveGeneratorAngle" for path, _ in drive.ExpressionEngine):
+        # an assembly made before the drive's angle was the source: the wave
+        # generator's placement is its input
+        member(asm, "WaveGeneratorLink").Placement = App.Placement(
+            App.Vector(), App.Rotation(App.Vector(0, 0, 1), degrees))
+    else:
+        drive.WaveGeneratorAngle = -degrees
+        if abs(value(drive, "WaveGeneratorAngle") + degrees) > 1e-9:  # 1.0 clamps an angle to one turn
+            raise DesignError("WaveGeneratorAngle", f"{degrees:g} deg is beyond the -360 to 360 deg this FreeCAD's "
+                              "angle properties hold: turn the input by at most one turn either way")
     asm.Document.recompute()
     solve(asm)
     return signed_turn(member(asm, "FlexsplineLink").Placement)

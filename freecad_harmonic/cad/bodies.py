@@ -122,22 +122,18 @@ def flexspline(design, wg, curve, width, progress=0.0, deformed=True):
     return shapes.sector_prism(flexspline_sectors(design, wg, curve, progress, deformed), width)
 
 
-def _sector_indices(n, count=4):
-    """The point indices of ``count`` sectors of a closed curve of n points, each
-    sharing its end point with the next one's start."""
-    bounds = [round(i * n / count) for i in range(count + 1)]
-    return [np.arange(bounds[i], bounds[i + 1] + 1) % n for i in range(count)]
+def _closed_curve(points):
+    """One closed (periodic) B-spline edge interpolating the points (n, 2) in order."""
+    spline = Part.BSplineCurve()
+    spline.interpolate([App.Vector(float(x), float(y), 0) for x, y in points], PeriodicFlag=True)
+    return spline.toShape()
 
 
-def _ring_sectors(points, inner_radius, count=4):
-    """A closed smooth curve (points in order round the axis) over a circle of
-    ``inner_radius`` as ``count`` sectors: interpolated pieces of the curve and circle
-    arcs between the same polar angles."""
-    out = []
-    for idx in _sector_indices(len(points), count):
-        pts = points[idx]
-        out.append(([_points_curve(pts)], [shapes.arc_through(pts[0], pts[len(pts) // 2], pts[-1], inner_radius)]))
-    return out
+def _ring(outer, inner, width):
+    """Prism of height ``width`` between two closed edges (one face inside, one outside,
+    one seam each, as a turned part has)."""
+    face = Part.makeFace([Part.Wire(outer), Part.Wire(inner)], "Part::FaceMakerBullseye")
+    return face.extrude(App.Vector(0, 0, width))
 
 
 def wave_generator_parts(design, count):
@@ -170,6 +166,6 @@ def wave_generator(design, wg, width, progress=0.0):
     t_b = bearing_thickness(design)
     outer = neutral_offset_curve(wg, design.bore_offset, progress, samples=240)
     inner = neutral_offset_curve(wg, design.bore_offset - t_b, progress, samples=240)
-    cam = shapes.sector_prism(_ring_sectors(inner, CAM_BORE * design.r_m), width)
-    band = [([_points_curve(outer[idx])], [_points_curve(inner[idx])]) for idx in _sector_indices(len(outer))]
-    return Part.Compound([cam, shapes.sector_prism(band, width)])
+    outer, inner = _closed_curve(outer), _closed_curve(inner)
+    bore = Part.Circle(App.Vector(), App.Vector(0, 0, 1), CAM_BORE * design.r_m).toShape()
+    return Part.Compound([_ring(inner, bore, width), _ring(outer, inner, width)])

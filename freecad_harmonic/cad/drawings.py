@@ -118,9 +118,13 @@ def detail_anchor(design, part):
 
 
 def near(edges, centre, radius):
-    """The edges within ``radius`` of ``centre``."""
+    """The edges within ``radius`` of ``centre`` (a box round them that misses the
+    circle about centre rules an edge out cheaply; the distance decides: a whole outer
+    circle's box holds every centre)."""
     point = Part.Vertex(centre)
-    return [e for e in edges if e.BoundBox.isInside(centre) or e.distToShape(point)[0] <= radius]
+    reach = App.BoundBox(centre.x - radius, centre.y - radius, centre.z - radius,
+                         centre.x + radius, centre.y + radius, centre.z + radius)
+    return [e for e in edges if e.BoundBox.intersect(reach) and e.distToShape(point)[0] <= radius]
 
 
 class DrawingOutline(Stateless):

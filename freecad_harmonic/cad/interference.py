@@ -4,7 +4,8 @@ tooth window by tooth window.
 
 The circular-spline solid is a prism whose end face is cut into one sector per
 tooth space (:func:`.shapes.sector_prism`): each sector is that space's material,
-from the tooth-space curve out to the outer circle. At each level across the face
+from the tooth-space curve out to the circle where the plain annulus round them
+begins. At each level across the face
 width (the engine's sections, or the whole width for a ring), every flexspline
 tooth (its fitted outline closed across the root, placed by the kinematics of that
 level) whose outline comes within MARGIN of the solid's bore (sampled from the
@@ -58,8 +59,8 @@ def windows(circular_spline, spacing):
     built-in tooth space, about 0.3 m, is 1e-5 m)."""
     bb = circular_spline.BoundBox
     z0 = bb.ZMin
-    faces = [f for f in circular_spline.Faces if isinstance(f.Surface, Part.Plane)
-             and abs(f.BoundBox.ZMax - z0) < 1e-9 and abs(f.BoundBox.ZMin - z0) < 1e-9]
+    faces = [f for f in circular_spline.Faces if isinstance(f.Surface, Part.Plane) and len(f.Wires) == 1
+             and abs(f.BoundBox.ZMax - z0) < 1e-9 and abs(f.BoundBox.ZMin - z0) < 1e-9]  # not the plain annulus
     angles = np.array([np.arctan2(f.BoundBox.Center.x, f.BoundBox.Center.y) for f in faces])
     order = np.argsort(angles)
     faces = [faces[i] for i in order]

@@ -136,7 +136,7 @@ def solid_problem(shape, count=1):
     return None
 
 
-def sector_prism(sectors, width):
+def sector_prism(sectors, width, rim=None):
     """Solid prism of height ``width`` along +Z over a ring-like section given as
     sectors. Each sector is (outer, inner): two chains of Part curves running the same
     way round, the first points of both (and the last points) joined by a straight
@@ -146,16 +146,27 @@ def sector_prism(sectors, width):
     readers and shape checks quadratic (measured on the default circular spline: the
     two end faces alone took 7 s of an 18 s STEP read). End faces of a few edges each,
     sewn into one shell, read in a fraction of that.
+
+    ``rim``: None, or the radius of a plain band round the sectors, whose outer chains
+    are then arcs of one smaller circle about the axis: each end face gets an annulus
+    from those arcs out to the rim and the outside is one cylindrical face (one face,
+    one seam, as a turned part has), not one face per sector.
     """
     vec = App.Vector(0, 0, width)
     faces = []
     flip = None  # the sectors run the same way round: one test serves all
+    arcs = []
     for outer, inner in sectors:
         oe = [c.toShape() for c in outer]
         ie = [c.toShape() for c in inner]
         cap, flip = _cap(oe, ie, 0.0, flip)
         faces += [cap, cap.translated(vec)]
-        faces += [e.extrude(vec) for e in oe + ie]
+        faces += [e.extrude(vec) for e in (ie if rim else oe + ie)]
+        arcs += oe
+    if rim is not None:
+        circle = Part.Circle(App.Vector(), App.Vector(0, 0, 1), rim).toShape()
+        band = Part.makeFace([Part.Wire(circle), Part.Wire(arcs)], "Part::FaceMakerBullseye")
+        faces += [band, band.translated(vec), circle.extrude(vec)]
     return sewn_solid(faces, "the prism")
 
 
@@ -188,20 +199,30 @@ def chunks(count, size=SECTOR):
     return [range(bounds[i], bounds[i + 1]) for i in range(n)]
 
 
+#: the circular spline's end faces: the sectors of its tooth spaces reach this share of
+#: the way from the tooth spaces' largest radius to the outer circle; a plain annulus
+#: (:func:`sector_prism`'s rim) takes the rest
+BAND = 0.25
+
+
 def circular_spline(pieces, z_circular, outer_diameter, face_width):
     """Solid circular spline: the ring of ``outer_diameter`` minus the toothed bore,
     extruded over ``face_width``. Each tooth space is one exact B-spline face; the end
-    faces are cut into sectors of SECTOR tooth spaces (:func:`sector_prism`).
-    Tooth space k is tooth space 0 turned clockwise by k 2 pi / Z_R."""
+    faces are cut into sectors of SECTOR tooth spaces out to a circle BAND of the way
+    to the outside, a plain annulus beyond (:func:`sector_prism`), so the outside is
+    one cylinder. Tooth space k is tooth space 0 turned clockwise by k 2 pi / Z_R."""
     base = tooth_space_curve(pieces)
+    rim = outer_diameter / 2
+    deepest = max(p.Length for p in base.discretize(200))
+    band = deepest + BAND * (rim - deepest)
     sectors = []
     for run in chunks(z_circular):
         inner = [_rotated(base, -360.0 * k / z_circular) for k in run]
         mid = _rotated(base, -360.0 * (run[0] + run[-1]) / 2 / z_circular).value(
             (base.FirstParameter + base.LastParameter) / 2)
         a, b = inner[0].StartPoint, inner[-1].EndPoint
-        sectors.append(([arc_through(a, mid, b, outer_diameter / 2)], inner))
-    return sector_prism(sectors, face_width)
+        sectors.append(([arc_through(a, mid, b, band)], inner))
+    return sector_prism(sectors, face_width, rim=rim)
 
 
 def arc_through(a, mid, b, radius):

@@ -124,11 +124,13 @@ class Geometry:
         return np.concatenate(out)
 
     def round_faces(self):
-        """The wave generator's faces: a cam's two end rings, outside and bore; each
-        roller's or disc's side and its two end caps."""
+        """The wave generator's faces: a cam's two end rings and its bore (not its
+        outside: that is the flexspline's bore, drawn by the flexspline; two polygons of
+        one surface fight in the depth buffer and speckle the picture); each roller's or
+        disc's side and its two end caps."""
         m = ROUND_POINTS
         if not self.rolling():
-            return np.concatenate([bands(m, 0, m), bands(m, 2 * m, 3 * m), bands(m, 0, 2 * m), bands(m, m, 3 * m)])
+            return np.concatenate([bands(m, 0, m), bands(m, 2 * m, 3 * m), bands(m, m, 3 * m)])
         out = []
         for k in range(len(rolling_elements(*self._wg(self.levels[1][1])))):
             a = 2 * m * k

@@ -9,6 +9,7 @@ from .conftest import freecad
 
 App = freecad()
 from freecad_harmonic.cad import assembly, make_harmonic_drive  # noqa: E402
+from freecad_harmonic.core.errors import DesignError  # noqa: E402
 
 
 def expected_turn(z_flex, z_circular, psi):
@@ -26,12 +27,20 @@ def test_turning_the_input_turns_the_output_at_the_ratio(doc, z_flex, z_circular
     drive = make_harmonic_drive(doc, ZFlex=z_flex, ZCircular=z_circular, Module=module)
     asm = assembly.make_assembly(drive)
     assert drive.Status.startswith("ok")
-    for psi in (25.0, -70.0, 150.0):
+    for psi in (25.0, -70.0, 150.0, 360.0, -360.0):  # a whole turn is a turn, kept as typed
         out = assembly.turn(asm, psi)
         assert out == pytest.approx(expected_turn(z_flex, z_circular, psi), abs=1e-9)
         assert float(drive.WaveGeneratorAngle.Value) == pytest.approx(-psi, abs=1e-9)
         cs = assembly.member(asm, "CircularSplineLink")
         assert cs.Placement.isIdentity()
+    # beyond a turn: FreeCAD's angle property holds -360..360 deg (0.20 and 1.0), so
+    # one line, never the silent other angle the property would clamp it to
+    try:
+        out = assembly.turn(asm, -540.0)
+    except DesignError as exc:
+        assert "WaveGeneratorAngle" in str(exc) and "360" in str(exc)
+    else:
+        assert out == pytest.approx(expected_turn(z_flex, z_circular, -540.0), abs=1e-9)
 
 
 def test_the_assembly_puts_the_flexspline_where_the_drive_does(doc):

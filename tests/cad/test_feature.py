@@ -9,7 +9,8 @@ from .conftest import freecad
 
 App = freecad()
 
-from freecad_harmonic.cad import feature, toothsketch
+import Part  # noqa: E402
+from freecad_harmonic.cad import feature, shapes, toothsketch  # noqa: E402
 
 
 def polygon_area(points):
@@ -26,6 +27,21 @@ def bore_polygon(profile, z):
         pts = profile[:-1]
         out.append(np.column_stack([pts[:, 0] * c - pts[:, 1] * s, pts[:, 0] * s + pts[:, 1] * c]))
     return np.vstack(out)
+
+
+def test_the_outside_is_one_cylinder(drive):
+    """The circular spline's outside looks turned: one cylindrical face at the outer
+    radius (not one per tooth space); each end face is the tooth spaces' sectors inside a
+    plain annulus out to the outer circle (Z_R + 1 faces at each end, Z_R + 2 wires)."""
+    shape = drive.Shape
+    outer = shape.BoundBox.XMax
+    outside = [f for f in shape.Faces if isinstance(f.Surface, Part.Cylinder)
+               and abs(f.Surface.Radius - outer) < 1e-9]
+    assert len(outside) == 1 and outside[0].Area == pytest.approx(2 * math.pi * outer * shape.BoundBox.ZLength)
+    z = drive.ZCircular
+    for level in (shape.BoundBox.ZMin, shape.BoundBox.ZMax):
+        ends = shapes.faces_at(shape, level)
+        assert len(ends) == z + 1 and sum(len(f.Wires) for f in ends) == z + 2
 
 
 def test_solid_is_valid_closed_and_has_the_right_volume(drive):

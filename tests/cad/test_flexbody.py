@@ -68,6 +68,8 @@ def test_ring_flexspline_and_wave_generator_are_single_valid_solids(z_flex, modu
         assert part.isValid() and part.isClosed()
         assert shapes.prism_volume(part, width) == pytest.approx(polygon_section_area(part) * width, rel=1e-4)
         assert part.Volume == pytest.approx(shapes.prism_volume(part, width), rel=1e-4)  # smooth: OCC agrees
+        # turned parts look turned: two end faces, one face inside, one outside (no seams)
+        assert len(part.Faces) == 4 and len([f for f in part.Faces if isinstance(f.Surface, Part.Plane)]) == 2
     # the bearing is the band between two parallel curves t_b apart: area = L_outer t_b - pi t_b^2
     # (Steiner), L_outer the perimeter of the flexspline's bore, measured here on a fine polyline
     from freecad_harmonic.core.flexspline import neutral_offset_curve
@@ -102,7 +104,7 @@ def test_real_wave_generators_are_drawn_as_built(kind):
     if kind.startswith("cam"):
         cam, bearing = gen.Solids
         off = d.bearing - d.bore_offset
-        box = cam.BoundBox
+        box = cam.optimalBoundingBox(False)  # the curves' extent (BoundBox holds the poles)
         assert box.YMax == pytest.approx(d.a - off, abs=1e-5) and box.XMax == pytest.approx(d.b - off, abs=1e-4)
         return
     circles = rolling_elements(d, wg)

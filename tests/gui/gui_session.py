@@ -275,6 +275,11 @@ def main():
         import freecad_harmonic.cad.assembly as hd_assembly
         asm = __main__.hd_asm
         report["assembly_type"] = asm.TypeId
+        # a whole turn typed is kept: the drive's angle the source, the flexspline at -9 deg
+        drive2.WaveGeneratorAngle = -360.0
+        doc2.recompute()
+        report["assembly_whole_turn"] = (hd_assembly.signed_turn(hd_assembly.member(asm, "FlexsplineLink").Placement),
+                                         float(drive2.WaveGeneratorAngle.Value))
         report["assembly_out"] = hd_assembly.turn(asm, 60.0)
         report["view_assembly"] = shot3d("view_assembly.png")
         Gui.Selection.clearSelection()

@@ -88,6 +88,8 @@ def test_tooth_loads_colour_every_flexspline_tooth(session):
 
 def test_assembly_command_turns_the_flexspline_at_the_ratio(session):
     assert session["assembly_out"] == pytest.approx(-60.0 * 2 / 80, abs=1e-9)
+    # WaveGeneratorAngle -360 typed: one turn of the input, the flexspline 2/80 of a turn back
+    assert session["assembly_whole_turn"] == pytest.approx((-360.0 * 2 / 80, -360.0), abs=1e-9)
     assert session["assembly_type"] in ("Assembly::AssemblyObject", "App::Part")
     assert non_background(session["view_assembly"]) > 0.02
 

@@ -13,7 +13,7 @@ def test_rolling_wave_generators_are_drawn_as_their_circles(kind, count):
     """Each roller or disc: two rings of ROUND_POINTS at the circle of rolling_elements
     turned by the wave generator's own turn (z_ratio x progress, clockwise), at the ends
     of the face width (a disc over its half); its faces index those rings only. A cam
-    keeps its two bands."""
+    draws its end rings and its bore, not its outside (the flexspline's bore)."""
     d = Design(module=0.5, z_flex=100, z_circular=102, wave_generator=kind)
     wg = wave_generator(d)
     width = 5.0
@@ -25,6 +25,11 @@ def test_rolling_wave_generators_are_drawn_as_their_circles(kind, count):
     assert faces.max() < len(points)
     if count is None:
         assert len(points) == 4 * m
+        # no face of the cam on the flexspline's bore (rings 0 and 2, the cam's outside):
+        # the flexspline draws that surface; a second polygon of it speckles the picture
+        quads = faces.reshape(-1, 5)[:, :4]
+        on_bore = (quads % (2 * m) < m).all(axis=1)
+        assert not on_bore.any() and len(quads) == 3 * m
         return
     assert len(points) == 2 * m * count
     progress = np.radians(angle) * d.z_circular / d.z_flex
