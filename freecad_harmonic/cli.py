@@ -350,7 +350,7 @@ def cmd_optimize(args):
     print(f"start: {_goal_text(best.start_row, goal)}; {best.start_row['summary']}")
     print(f"best:  {_goal_text(check, goal)}; {check['summary']}")
     for key, value in zip(problem.keys, best.candidates[0][0]):
-        print(f"  {key} = {value:.6g}")
+        print(f"  {key} = {value:.6g}  ({study.label(design, key)})")
     if not optimize.feasible(best):
         raise DesignError("optimize", "no design met the constraints: widen the bounds or relax the constraints "
                           "(nothing was written)")

@@ -99,22 +99,28 @@ def make_assembly(drive, name="HarmonicDriveAssembly", joints=None):
     # of the drive's tooth counts. (A property of the assembly cannot be the source: the
     # assembly depends on its links, so their expressions may not read it.)
     # 1.0's solver writes placements back with either sign of the axis: bind the yaw
-    # there; 0.20 has no Yaw path (and no solver)
+    # there (a yaw must lie in [-180, 180] deg: the links' turns are wrapped into it, the
+    # drive's angle is not); 0.20 has no Yaw path (and no solver)
     path = ".Placement.Rotation.Yaw" if joints else ".Placement.Rotation.Angle"
     psi = f"(-{drive.Name}.WaveGeneratorAngle)"
+    out = f"({psi} * ({drive.Name}.ZFlex - {drive.Name}.ZCircular) / {drive.Name}.ZFlex)"
     wg = links["WaveGeneratorLink"]
     wg.Placement = App.Placement()
-    wg.setExpression(path, psi)
+    wg.setExpression(path, _wrapped(psi))
     for name in OUTPUT:  # the dynamic spline is the output: it turns with the flexspline
         if name in links:
-            links[name].Placement = App.Placement(App.Vector(), App.Rotation(App.Vector(0, 0, 1), 0))
-            links[name].setExpression(path, f"-{psi} * ({drive.Name}.ZCircular - {drive.Name}.ZFlex) / "
-                                            f"{drive.Name}.ZFlex")
+            links[name].Placement = App.Placement()
+            links[name].setExpression(path, _wrapped(out))
     if joints:
         _joints(asm, links)
     doc.recompute()
     solve(asm)
     return asm
+
+
+def _wrapped(angle):
+    """An expression of ``angle`` (an expression in deg) wrapped into [-180, 180] deg."""
+    return f"({angle} - 360 deg * round({angle} / (360 deg)))"
 
 
 def _joints(asm, links):

@@ -52,6 +52,9 @@ GOALS = {
     "rated": ("rated_torque_Nm", 1.0, "N m", "largest rated torque"),
     "stiffness": ("stiffness_Nm_per_rad", 1.0, "N m/rad", "stiffest mesh (K2, 9 to 30 N m)"),
 }
+#: the goals' figures in words (the study's column heads, and the two load figures)
+FIGURE_WORDS = {**{key: head for key, head, *_ in study.COLUMNS},
+                "rated_torque_Nm": "rated torque", "stiffness_Nm_per_rad": "mesh stiffness K2"}
 PENALTY = 1e6
 #: differential-evolution defaults: population = POPSIZE x variables, generations
 POPSIZE = 10

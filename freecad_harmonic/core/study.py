@@ -71,7 +71,16 @@ def keys(design):
     return out + ["tooth." + p.key for p in FORMS[design.tooth["form"]].PARAMS]
 
 
+def label(design, key):
+    """What the GUI calls a study key: its parameter's label, words and unit (e.g.
+    "Radial deformation coefficient omega* = w0 / m" for omega_star); ``design`` a
+    Design or its dict."""
+    return _spec(design, key).label()
+
+
 def _spec(design, key):
+    if isinstance(design, dict):
+        design = Design.from_dict(design)
     if key.startswith("tooth."):
         specs = {p.key: p for p in FORMS[design.tooth["form"]].PARAMS}
         spec = specs.get(key[6:])

@@ -108,8 +108,10 @@ class OmegaStudyDialog(QtGui.QDialog):
         row.addWidget(QtGui.QLabel("Parameter:"))
         self.param = QtGui.QComboBox()
         base, _ = _design(obj)
-        self.param.addItems(study.keys(base) if base is not None else ["omega_star"])
-        self.param.setCurrentIndex(max(self.param.findText("omega_star"), 0))
+        for key in (study.keys(base) if base is not None else ["omega_star"]):  # labels in words, keys as data
+            self.param.addItem(study.label(base, key) if base is not None else key, key)
+            self.param.setItemData(self.param.count() - 1, f"design key {key}", QtCore.Qt.ToolTipRole)
+        self.param.setCurrentIndex(max(self.param.findData("omega_star"), 0))
         row.addWidget(self.param)
         row.addWidget(QtGui.QLabel("values:"))
         self.values = QtGui.QLineEdit(" ".join(f"{w:g}" for w in study.DEFAULT_OMEGAS))
@@ -154,8 +156,8 @@ class OmegaStudyDialog(QtGui.QDialog):
         if base is None:
             self.message.setText(error)
             return False
-        param = self.param.currentText()
-        result = _on_pool(self, f"Study of {param}", lambda runner, work: study.run(
+        param = self.param.currentData()
+        result = _on_pool(self, f"Study of {self.param.currentText()}", lambda runner, work: study.run(
             base, param, values, runner=runner, progress=work.step, cancel=work.cancelled),
             "cancelled: nothing changed")
         if result is None:
@@ -172,7 +174,7 @@ class OmegaStudyDialog(QtGui.QDialog):
     def _fill(self):
         rows = self.rows
         keys = [self.result.param] + [c[0] for c in study.COLUMNS] + ["verdict", "findings"]
-        heads = [self.result.param] + [f"{h} [{u}]" if u else h for _, h, u, _ in study.COLUMNS] + \
+        heads = [study.label(self.result.base, self.result.param)] + [f"{h} [{u}]" if u else h for _, h, u, _ in study.COLUMNS] + \
             ["verdict", "findings"]
         self.table.setColumnCount(len(keys))
         self.table.setHorizontalHeaderLabels(heads)
@@ -232,9 +234,10 @@ class OptimizeDialog(QtGui.QDialog):
         grid = QtGui.QGridLayout(box)
         self.checks = {}
         for n, key in enumerate(k for k in keys if k.startswith("tooth.") or k in ("omega_star", "neutral_offset")):
-            check = QtGui.QCheckBox(key)
+            check = QtGui.QCheckBox(study.label(self.base, key))
+            check.setToolTip(f"design key {key}")
             check.setChecked(key in chosen)
-            grid.addWidget(check, n // 4, n % 4)
+            grid.addWidget(check, n // 2, n % 2)  # labels in words: two columns
             self.checks[key] = check
         layout.addWidget(box)
         form = QtGui.QFormLayout()
@@ -300,8 +303,9 @@ class OptimizeDialog(QtGui.QDialog):
         goal = optimize.GOALS[problem.goal]
         start, end = self.best.goal_value(self.best.start_row), self.best.goal_value(self.best.best_row)
         lines = [f"{self.best.evaluations} designs in {self.best.seconds:.1f} s ({self.best.status}); "
-                 f"{goal[0]}: {_num(start)} -> {_num(end)} {goal[2]}; verdict {self.best.best_row['summary']}"]
-        lines += [f"{k} = {v:.6g}" for k, v in zip(problem.keys, self.best.candidates[0][0])]
+                 f"{optimize.FIGURE_WORDS[goal[0]]}: {_num(start)} -> {_num(end)} {goal[2]}; "
+                 f"verdict {self.best.best_row['summary']}"]
+        lines += [f"{study.label(self.base, k)}: {v:.6g}" for k, v in zip(problem.keys, self.best.candidates[0][0])]
         if not ok:
             lines.insert(0, "no design met the constraints: nothing to apply")
         self.message.setText("\n".join(lines))

@@ -3,6 +3,8 @@
 from blue (least) to red (the largest force) on matplotlib's coolwarm map."""
 import FreeCAD as App
 
+from .viewprovider import matte
+
 #: a tooth without load
 IDLE = (0.75, 0.75, 0.75)
 
@@ -25,6 +27,7 @@ def show(drive):
     vo = obj.ViewObject
     if vo is not None:
         vo.DiffuseColor = colours(list(obj.ToothForces))
+        matte(vo)
         if "Shaded" in vo.listDisplayModes():
             vo.DisplayMode = "Shaded"  # the faces' colours without the teeth's black outlines
     top = max(obj.ToothForces) if obj.ToothForces else 0.0

@@ -104,7 +104,9 @@ class Geometry:
                     out.append(np.column_stack([cx + r * np.cos(t), cy + r * np.sin(t), np.full(len(t), z)]))
             return np.vstack(out)
         cam = neutral_offset_curve(wg, self.race, progress, True, samples=ROUND_POINTS)
-        hole = np.column_stack([bore * np.sin(t), bore * np.cos(t)])
+        # the bore's points at the cam's polar angles: each end-ring quad radial (quads
+        # skewed across the ring overlap one another and streak the end face)
+        hole = cam * (bore / np.hypot(cam[:, 0], cam[:, 1]))[:, None]
         for z in (0.0, self.width):
             for c in (cam, hole):
                 out.append(np.column_stack([c, np.full(len(c), z)]))

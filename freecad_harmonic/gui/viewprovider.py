@@ -12,12 +12,27 @@ COLORS = {"drive": (0.55, 0.60, 0.68), "FlexsplineBody": (0.85, 0.55, 0.20),
           "WaveGeneratorBody": (0.35, 0.55, 0.35)}
 
 
+def matte(vobj):
+    """Take the specular highlight off a view object's materials. FreeCAD 1.0's default
+    material washes a face seen square-on under the headlight out to white (the drive's
+    front face, the tooth loads' colours: measured, 0 of 1.08 million pixels in the
+    drive's colour in a top view); 0.20 has no ShapeAppearance and keeps the colour."""
+    if not hasattr(vobj, "ShapeAppearance"):
+        return
+    materials = []
+    for material in vobj.ShapeAppearance:
+        material.SpecularColor = (0.0, 0.0, 0.0, 0.0)
+        materials.append(material)
+    vobj.ShapeAppearance = materials
+
+
 class ViewProviderHarmonicDrive(Stateless):
     """Never rename: files store this class path."""
 
     def __init__(self, vobj):
         vobj.Proxy = self
         vobj.ShapeColor = COLORS["drive"]
+        matte(vobj)
 
     def attach(self, vobj):
         self.Object = vobj.Object
@@ -34,6 +49,7 @@ class ViewProviderHarmonicDrive(Stateless):
             child = obj.Document.getObject(getattr(obj, prop) or "")
             if child is not None and child.ViewObject is not None:
                 child.ViewObject.ShapeColor = COLORS[prop]
+                matte(child.ViewObject)
 
     def onChanged(self, vobj, prop):
         pass

@@ -18,8 +18,8 @@ from matplotlib.colors import Normalize
 from matplotlib.patches import Patch, Rectangle
 
 from ..core.design import OMEGA_WINDOW
-from ..core.optimize import GOALS, PENALTY
-from ..core.study import MAP_FIGURES
+from ..core.optimize import FIGURE_WORDS, GOALS, PENALTY
+from ..core.study import MAP_FIGURES, label
 from .plots import _save
 
 VERDICT_COLOURS = {"good": "tab:green", "warnings": "tab:orange", "fails": "tab:red"}
@@ -31,8 +31,9 @@ TITLES = {
 }
 
 
-def _label(key):
-    return key.replace("tooth.", "tooth ").replace("_", " ")
+def _label(study, key):
+    """The parameter's label (words and unit, as the GUI shows it)."""
+    return label(study.base, key)
 
 
 def _axis(values):
@@ -63,7 +64,7 @@ def draw_study(fig, study):
     ax0.set_xlabel("X_G [mm]")
     ax0.set_ylabel("Y_G - r_G [mm]")
     ax0.set_title("envelopes (solid) and final profiles (dashed)", fontsize=9)
-    bar = fig.colorbar(ScalarMappable(norm, cmap), ax=ax0, label=_label(study.param), shrink=0.8)
+    bar = fig.colorbar(ScalarMappable(norm, cmap), ax=ax0, label=_label(study, study.param), shrink=0.8)
     _name_ticks(bar.ax, names, "y")
 
     ok = [i for i, r in enumerate(study.rows) if r["figures"]]
@@ -74,7 +75,7 @@ def draw_study(fig, study):
         ax1.plot(x, fig_of("meshing_depth", 1e3), line, color="tab:blue", lw=1, ms=4, label="meshing depth [µm]")
         ax1.plot(x, fig_of("max_meshing_out_gap", 1e3), line, color="tab:purple", lw=1, ms=4,
                  label="largest meshing-out gap [µm]")
-    ax1.set_xlabel(_label(study.param))
+    ax1.set_xlabel(_label(study, study.param))
     ax1.set_ylabel("µm")
     ax2 = ax1.twinx()
     if ok:
@@ -129,7 +130,7 @@ def _draw_load(ax, study, x, ok, points=False):
         handles = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
         ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2,
                   framealpha=0.85)
-    ax.set_xlabel(_label(study.param))
+    ax.set_xlabel(_label(study, study.param))
     ax.set_ylabel("torque [N m]")
     ax.set_yscale("log")
     ax.set_title("under load: rated torque (its limit named), ratcheting, stiffness", fontsize=9)
@@ -152,8 +153,8 @@ def draw_map(fig, study):
             if code:  # the cell of a design with warnings (dots) or failing (crosses)
                 ax.add_patch(Rectangle((ex[i], ey[j]), ex[i + 1] - ex[i], ey[j + 1] - ey[j], fill=False,
                                        hatch=".." if code == 1 else "xx", lw=0.4, edgecolor="k"))
-        ax.set_xlabel(_label(study.param))
-        ax.set_ylabel(_label(study.param2))
+        ax.set_xlabel(_label(study, study.param))
+        ax.set_ylabel(_label(study, study.param2))
         _name_ticks(ax, xnames)
         _name_ticks(ax, ynames, "y")
         ax.set_title(title, fontsize=9)
@@ -187,8 +188,7 @@ def draw_convergence(fig, optimum):
     if final is not None:
         ax.plot([ev[-1]], [final * scale], "o", color="tab:red", label=f"best: {final * scale:.4g} {shown}")
     ax.set_xlabel("designs evaluated")
-    name = figure.replace("_Nm_per_rad", "").replace("_Nm", "").replace("_", " ")
-    ax.set_ylabel(f"{name} [{shown}]")
+    ax.set_ylabel(f"{FIGURE_WORDS[figure]} [{shown}]" if shown else FIGURE_WORDS[figure])
     ax.set_title(f"goal: {words}; {optimum.evaluations} designs in {optimum.seconds:.1f} s ({optimum.status})",
                  fontsize=9)
     ax.legend(fontsize=8)

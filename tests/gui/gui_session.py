@@ -17,7 +17,7 @@ from PySide import QtCore, QtGui
 OUT = os.environ["FH_GUI_OUT"]
 errors = []
 sys.excepthook = lambda t, v, tb: errors.append("".join(traceback.format_exception(t, v, tb)))
-report = {"errors": errors, "steps": []}
+report = {"errors": errors, "steps": [], "freecad_version": ".".join(App.Version()[:2])}
 
 
 def step(name):
@@ -169,6 +169,8 @@ def main():
 
         Gui.runCommand("HarmonicDrive_OmegaStudy")
         study = __main__.hd_study
+        report["study_param"] = (study.param.currentText(), study.param.currentData())
+        report["study_heads"] = [study.table.horizontalHeaderItem(j).text() for j in range(study.table.columnCount())]
         report["study_rows"] = study.table.rowCount()
         report["study_verdicts"] = [study.table.item(i, study.table.columnCount() - 2).text()
                                     for i in range(study.table.rowCount())]
@@ -193,6 +195,7 @@ def main():
         report["pairs_before"] = drive.TeethInContact
         report["opt_ran"] = opt.run()
         report["opt_message"] = opt.message.text()
+        report["opt_checks"] = [check.text() for check in opt.checks.values()]
         report["opt_best_pairs"] = opt.best.best_row["figures"]["teeth_in_contact"] if opt.best else None
         report["opt_window"] = grab(opt, "optimize_window.png")
         done = time.perf_counter()

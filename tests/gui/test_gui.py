@@ -45,6 +45,30 @@ def non_background(path):
     return float(np.mean(np.any(np.abs(img - img[0, 0]) > 0.1, axis=-1)))
 
 
+#: the session's picture of every window and view -> its name in docs/images (with gui_
+#: for FreeCAD 0.20, gui10_ for 1.0); FH_GUI_IMAGES=docs/images copies them there
+WINDOWS = {"view_drive.png": "view_drive", "view_bodies.png": "view_bodies", "panel.png": "task_panel",
+           "panel_bad.png": "task_panel_bad_fields", "envelope_window.png": "envelope_window",
+           "study_window.png": "study_window", "optimize_window.png": "optimize_window",
+           "main_window.png": "main_window", "view_animation.png": "animation", "view_assembly.png": "assembly",
+           "assembly_tree.png": "assembly_tree", "drawing_window.png": "drawing_window",
+           "view_stress.png": "stress", "view_tooth_loads.png": "tooth_loads"}
+
+
+def test_every_window_is_pictured_and_none_is_blank(session):
+    """Each window and view of the afternoon has its picture, and it shows something (a
+    tenth of a per cent of its pixels off the background at least); with FH_GUI_IMAGES
+    set they become the documentation's pictures of this FreeCAD version."""
+    prefix = "gui10_" if session["freecad_version"].startswith("1.") else "gui_"
+    target = os.environ.get("FH_GUI_IMAGES")
+    for shot, name in WINDOWS.items():
+        path = os.path.join(session["_out"], shot)
+        assert os.path.exists(path), shot
+        assert non_background(path) > 0.001, f"{shot} is blank"
+        if target:
+            shutil.copyfile(path, os.path.join(target, f"{prefix}{name}.png"))
+
+
 #: lines FreeCAD itself writes into the Report view on a first start (not the workbench's)
 FREECAD_OWN = ("Migrating Start Workbench to Start command",
                # TechDraw on Debian 13's FreeCAD 1.0, at its first page: two fonts the package lacks
@@ -83,7 +107,12 @@ def test_tooth_loads_colour_every_flexspline_tooth(session):
     loaded = sum(f > 0 for f in forces)
     assert 0 < loaded < len(forces)
     assert session["tooth_load_colours"] >= 10  # grey for the idle teeth, a scale for the loaded ones
-    assert non_background(session["view_tooth_loads"]) > 0.02
+    # seen square-on, the loaded teeth in their colours and the drive in its grey (FreeCAD
+    # 1.0's specular highlight washed both out to white)
+    from matplotlib.image import imread
+    img = imread(session["view_tooth_loads"])[..., :3]
+    assert ((img.max(-1) - img.min(-1)) > 0.3).mean() > 2e-4
+    assert (np.abs(img - np.array([0.55, 0.60, 0.68])).max(-1) < 0.12).mean() > 0.02
 
 
 def test_assembly_command_turns_the_flexspline_at_the_ratio(session):
@@ -157,6 +186,17 @@ def test_bad_value_is_shown_inline_and_never_applied(session):
     assert "z_circular" not in session["bad_message"]  # the label on screen, not the JSON key
     assert session["bad_marked"] is True
     assert session["bad_accept"] is False and session["z_after_bad"] == 202
+
+
+def test_the_study_and_optimiser_name_parameters_in_words(session):
+    """Parameter lists, table heads and results read as the task panel does: the
+    parameter's label (its doc in words), never a design key like omega_star."""
+    shown, key = session["study_param"]
+    assert key == "omega_star" and shown.startswith("Radial deformation coefficient")
+    assert session["study_heads"][0] == shown
+    raw = re.compile(r"\b(omega_star|neutral_offset|teeth_in_contact|tooth\.\w+)\b")
+    for text in session["study_heads"] + session["opt_checks"] + [session["opt_message"]]:
+        assert not raw.search(text), text
 
 
 def test_omega_study_and_animation(session):

@@ -30,6 +30,12 @@ def test_rolling_wave_generators_are_drawn_as_their_circles(kind, count):
         quads = faces.reshape(-1, 5)[:, :4]
         on_bore = (quads % (2 * m) < m).all(axis=1)
         assert not on_bore.any() and len(quads) == 3 * m
+        # each end-ring quad radial: the bore's point k at the polar angle of the cam's
+        for end in (0, 2 * m):
+            cam, hole = points[end:end + m], points[end + m:end + 2 * m]
+            turn = np.arctan2(cam[:, 0], cam[:, 1]) - np.arctan2(hole[:, 0], hole[:, 1])
+            assert np.abs(np.angle(np.exp(1j * turn))).max() < 1e-9
+            assert np.allclose(np.hypot(hole[:, 0], hole[:, 1]), 0.5 * d.r_m)
         return
     assert len(points) == 2 * m * count
     progress = np.radians(angle) * d.z_circular / d.z_flex
