@@ -121,8 +121,8 @@ class HarmonicDrive:
         own = getattr(obj, "BodyFrames", BODY_FRAMES[0]) == "own"
         if obj.ShowFlexspline:
             dims = body_dimensions(obj)
-            key = (id(result), progress, obj.FlexsplineDeformed, width, dims, own)
-            if getattr(self, "_fs_key", None) != key:
+            inputs = (progress, obj.FlexsplineDeformed, width, dims, own)
+            if not self._kept("_fs_built", result, *inputs):
                 # the volume does not change with the angle (rigid teeth on the rim's offset
                 # curve: measured 2e-14 apart at 0 and 10 deg): computed once per body
                 same_body = self._kept("_fs_body", result, obj.FlexsplineDeformed, width, dims, own)
@@ -137,13 +137,13 @@ class HarmonicDrive:
                     m.rotateZ(math.radians(-turn))
                     shape.transformShape(m, True)  # copy: into the geometry, not a location
                 set_body(obj, "FlexsplineBody", "Flexspline", shape)
-                self._fs_key = key
+                self._fs_built = (result, *inputs)
         if obj.ShowWaveGenerator:
-            key = (id(result), 0.0 if own else progress, width, d.bearing)
-            if getattr(self, "_wg_key", None) != key:
+            inputs = (0.0 if own else progress, width, d.bearing)
+            if not self._kept("_wg_built", result, *inputs):
                 shape = bodies.wave_generator(d, wg, width, 0.0 if own else progress)
                 set_body(obj, "WaveGeneratorBody", "WaveGenerator", shape)
-                self._wg_key = key
+                self._wg_built = (result, *inputs)
         for child in (body(obj, "FlexsplineBody"), body(obj, "WaveGeneratorBody")):
             if child is not None and child.Placement != obj.Placement:  # an unchanged body stays untouched
                 child.Placement = obj.Placement
@@ -176,8 +176,7 @@ class HarmonicDrive:
         width = built_width(obj, d)
         own = getattr(obj, "BodyFrames", BODY_FRAMES[0]) == "own"
         turn = 0.0 if own else output_turn(d, value(obj, "WaveGeneratorAngle"))
-        key = (id(result), width, outer, turn)
-        if getattr(self, "_ds_key", None) == key:
+        if self._kept("_ds_built", result, width, outer, turn):
             return
         shape = self.dynamic_local(obj, result, outer)
         m = App.Matrix()
@@ -186,7 +185,7 @@ class HarmonicDrive:
         shape = shape.transformed(m, True)
         child = set_body(obj, "DynamicSplineBody", "DynamicSpline", shape)
         child.Placement = obj.Placement
-        self._ds_key = key
+        self._ds_built = (result, width, outer, turn)
 
     @staticmethod
     def dynamic_local(obj, result, outer):

@@ -27,18 +27,17 @@ stresses vary slowly along the face width and fast across the tooth roots.
 """
 import contextlib
 import io
-import math
 import os
 import shutil
 import time
 
 import numpy as np
 import FreeCAD as App
-import Part
 
 from ..core import calculix, stress
 from ..core.errors import Cancelled, DesignError  # noqa: F401  (fem.Cancelled: the GUI catches it)
-from . import bodies, freecad_path, programs, shapes
+from . import freecad_path, programs
+from .fem_model import cross_section, model_solid
 
 
 #: what is missing, and how to get it (Debian names)
@@ -73,57 +72,6 @@ def requirements():
     if not ccx:
         raise DesignError("stress", f"the FEM analysis needs {INSTALL['ccx']}")
     return gmsh, ccx
-
-
-def symmetric_tooth(outline, module):
-    """True if the tooth outline (ordered across the tooth) is its own mirror image
-    in the tooth axis within 1e-6 m."""
-    mirrored = outline[::-1] * [-1.0, 1.0]
-    return bool(np.max(np.abs(mirrored - outline)) <= 1e-6 * module)
-
-
-def cross_section(design, result, curve, settings):
-    """The analysed cross-section as planar faces sharing their edges (a sewn shell),
-    turned so that the major axis (+Y) meets a tooth space's middle, with its
-    :class:`~freecad_harmonic.core.stress.Geometry` and whether it is a quarter ring."""
-    z = design.z_flex
-    rim = design.rim
-    quarter = settings.model == "plain" or (z % 2 == 0 and symmetric_tooth(result.outline, design.module))
-    half = design.face_width if stress.coned(design, settings) else design.face_width / 2
-    if settings.model == "plain":
-        t = settings.wall or rim
-        half = (settings.ring_width or t) / 2
-        inner, outer = design.r_m - t / 2, design.r_m + t / 2
-        ring = Part.Face(Part.Wire(Part.makeCircle(outer))).cut(Part.Face(Part.Wire(Part.makeCircle(inner))))
-        faces = ring.common(Part.makeBox(2 * outer, 2 * outer, 1, App.Vector(0, 0, -0.5))).Faces
-        return _shell(faces), stress.Geometry(inner, outer, outer, half, 2 * math.pi / z), True
-    wg = None  # undeformed: the ring as made
-    sectors = bodies.flexspline_sectors(design, wg, curve, deformed=False)
-    faces, flip = [], None
-    count = z // 4 + 1 if quarter else z
-    for outer, inner in sectors[:count]:
-        cap, flip = shapes._cap([c.toShape() for c in outer], [c.toShape() for c in inner], 0.0, flip)
-        faces.append(cap)
-    section = Part.Compound(faces)
-    section.rotate(App.Vector(0, 0, 0), App.Vector(0, 0, 1), -180.0 / z)  # a space's middle on +Y
-    if quarter:
-        big = 2 * (design.r_m + 4 * design.module)
-        section = section.common(Part.makeBox(big, big, 1, App.Vector(0, 0, -0.5)))
-    bore = design.r_m + design.bore_offset  # the body's own bore (core.neutral), the root circle s above it
-    tip = design.r_m + result.outline[:, 1].max()
-    return _shell(section.Faces), stress.Geometry(bore, bore + rim, tip, half, 2 * math.pi / z), quarter
-
-
-def _shell(faces):
-    shell = Part.Compound(faces)
-    shell.sewShape()
-    return shell
-
-
-def model_solid(section, half_width):
-    """The model as a solid (compound of the swept faces) for the mesh object."""
-    vec = App.Vector(0, 0, half_width)
-    return Part.Compound([f.extrude(vec) for f in section.Faces])
 
 
 #: the time limit (s) of one Gmsh or CalculiX run: a base and a share per node of the mesh
@@ -246,7 +194,8 @@ def _boundary(femmesh, geometry, design, quarter, holds="bore", cone=False):
 def analyse(doc, design, result, curve, settings, workdir, progress=None, cancelled=None):
     """Build, mesh and solve the flexspline stress analysis in ``doc``; returns
     (analysis object, figures dict, arrays) where arrays holds the nodal points and
-    stress tensors for pictures. ``progress(fraction or None, stage)`` and
+    stress tensors for pictures, the middle plane's triangles and the outside's
+    (``surface``, for report.stress_vtu). ``progress(fraction or None, stage)`` and
     ``cancelled()`` serve a GUI. Bad input or a missing program: DesignError, one line;
     nothing of the drive is touched (the analysis objects are removed on failure)."""
     gmsh, ccx = requirements()
@@ -350,6 +299,7 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         figures = stress.summarize(design, settings, geometry, points, tensor)
         slice_z = geometry.half_width if cone else 0.0  # a cup's open end, else the middle
         triangles = calculix.mid_plane_triangles(fea.inp_file_name, node_ids, points, slice_z)
+        surface = calculix.boundary_triangles(calculix.corner_tetrahedra(fea.inp_file_name, node_ids), points)
         fea.load_results()
         timings["results"] = time.perf_counter() - t0
         timings["total"] = time.perf_counter() - start
@@ -364,7 +314,8 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
                                "z / L_ref over the whole face width (open end at z = b); the tube and the "
                                "diaphragm are not modelled")
         record(analysis, figures)
-        return analysis, figures, dict(points=points, tensor=tensor, geometry=geometry, triangles=triangles)
+        return analysis, figures, dict(points=points, tensor=tensor, geometry=geometry, triangles=triangles,
+                                       surface=surface)
     except BaseException:
         for obj in reversed(made):
             _remove_tree(doc, obj)

@@ -228,7 +228,7 @@ def stress(data, cad=None, settings=None, out="out", progress=None, inputs=()):
     and DIR/calculix/ (the Gmsh and CalculiX input and output); atomically, like build.
     ``settings``: the "stress" dict (core.stress.PARAMS). Returns the figures."""
     from ..core import Design, stress as core_stress
-    from ..report import files, outputs, stress_plots
+    from ..report import files, outputs, stress_plots, stress_vtu
 
     cad = cad or {}
     design = Design.from_dict(data)  # bad input fails here, before FreeCAD starts
@@ -255,6 +255,8 @@ def stress(data, cad=None, settings=None, out="out", progress=None, inputs=()):
             files.write_json(os.path.join(tmp, "report.json"), figures)
             stress_plots.stress_figure(result.design, settings, figures, arrays["points"], arrays["tensor"],
                                        arrays["triangles"], os.path.join(tmp, "stress.png"))
+            stress_vtu.write(os.path.join(tmp, "stress_surface.vtu"), arrays["points"], arrays["tensor"],
+                             arrays["surface"])
             for name in os.listdir(work):  # the big result files stay in the FCStd, not twice
                 if name.endswith((".unv", ".frd", ".12d", ".cvg", ".sta")):
                     os.remove(os.path.join(work, name))
@@ -270,7 +272,8 @@ def stress(data, cad=None, settings=None, out="out", progress=None, inputs=()):
             print(f"thin-ring check: bending stress {check['fem']:.2f} MPa (FEM, {check['where']}) against "
                   f"{check['theory']:.2f} MPa ({check['formula']}): ratio {check['ratio']:.4f}; in the middle "
                   f"{shell['fem']:.2f} MPa against {shell['theory']:.2f} MPa with E / (1 - nu^2)")
-        print(f"wrote report.json, stress.png, stress.FCStd, calculix/ in {staging.out}")
+        print(f"wrote report.json, stress.png, stress_surface.vtu (the outside's stresses in MPa, for "
+              f"FreeCAD's FEM or ParaView), stress.FCStd, calculix/ in {staging.out}")
     finally:
         App.closeDocument(doc.Name)
     return figures

@@ -175,6 +175,12 @@ def _retype(obj, name, ftype, group, doc):
         obj.setExpression(path, expression)
 
 
+def key_of(path):
+    """The design key a DesignProperty's path is named by in messages and studies
+    (DesignError.parameter): ``omega_star``, or ``tooth.r1`` for a tooth form's key."""
+    return "tooth." + path[2] if path[0] == "tooth" else path[0]
+
+
 def design_properties():
     """DesignProperty(name, param, group, json path) of every engine key: PARAMS, then
     each tooth form's (path ("tooth", form, key), group Tooth)."""

@@ -80,9 +80,9 @@ def read_frd_stress(path):
     return np.array(ids), np.array(rows)
 
 
-def mid_plane_triangles(inp_path, ids, xyz, z=0.0):
-    """Corner-node triangles (indices into ``ids``) of the tetrahedra's faces that lie
-    in the plane at height z, read from the C3D10 elements of the CalculiX input."""
+def corner_tetrahedra(inp_path, ids):
+    """The C3D10 elements of a CalculiX input as corner-node tetrahedra (m, 4), indices
+    into ``ids`` (the node ids in the order of the arrays they index)."""
     rows = []
     with open(inp_path) as f:
         inside = False
@@ -94,7 +94,29 @@ def mid_plane_triangles(inp_path, ids, xyz, z=0.0):
                 rows.append([int(v) for v in line.split(",")[1:5]])
     index = np.full(int(ids.max()) + 1, -1)
     index[ids] = np.arange(len(ids))
-    corners = index[np.array(rows)]
+    return index[np.array(rows)]
+
+
+def boundary_triangles(tetrahedra, xyz):
+    """The outside of a tetrahedral mesh: the corner faces (k, 3) that belong to one
+    tetrahedron only (an inner face is shared by two), each ordered so that its normal
+    (p1 - p0) x (p2 - p0) points away from the fourth corner of its tetrahedron."""
+    opposite = [(0, [1, 2, 3]), (1, [0, 3, 2]), (2, [0, 1, 3]), (3, [0, 2, 1])]
+    faces = np.concatenate([tetrahedra[:, keep] for _, keep in opposite])
+    apex = np.concatenate([tetrahedra[:, k] for k, _ in opposite])
+    _, first, count = np.unique(np.sort(faces, axis=1), axis=0, return_index=True, return_counts=True)
+    outer = first[count == 1]
+    faces, apex = faces[outer], apex[outer]
+    p0, p1, p2 = xyz[faces[:, 0]], xyz[faces[:, 1]], xyz[faces[:, 2]]
+    inward = np.einsum("ij,ij->i", np.cross(p1 - p0, p2 - p0), xyz[apex] - p0) > 0
+    faces[inward] = faces[inward][:, [0, 2, 1]]
+    return faces
+
+
+def mid_plane_triangles(inp_path, ids, xyz, z=0.0):
+    """Corner-node triangles (indices into ``ids``) of the tetrahedra's faces that lie
+    in the plane at height z, read from the C3D10 elements of the CalculiX input."""
+    corners = corner_tetrahedra(inp_path, ids)
     on = np.abs(xyz[corners, 2] - z) <= 1e-9 * max(1.0, float(np.abs(xyz[:, 2]).max()))
     tri = []
     for drop in range(4):  # the face opposite corner `drop`

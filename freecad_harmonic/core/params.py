@@ -40,6 +40,10 @@ class Param:
         unit = {"mm": " [mm]", "deg": " [°]", "m": " [x module]", "h": " [x tooth height]"}.get(self.unit, "")
         return text + unit
 
+    def words(self):
+        """The label without its unit: what messages name the parameter by."""
+        return re.sub(r" \[[^]]*\]$", "", self.label())
+
     def range_text(self):
         """Human-readable allowed range, used in every error message."""
         if self.choices:

@@ -11,7 +11,7 @@ from PySide import QtCore, QtGui
 from ..cad import fem
 from ..core import stress as core_stress
 from ..core.errors import DesignError
-from ..report import stress_plots
+from ..report import stress_plots, stress_vtu
 
 
 def _workdir(doc):
@@ -19,35 +19,50 @@ def _workdir(doc):
     return os.path.join(base, f"{doc.Name}_flexspline_stress")
 
 
-def _pipeline(doc, analysis):
-    """FreeCAD's post-processing pipeline of the analysis' result (1.0 makes one while
-    loading the results; 0.20 gets one here), showing the von Mises stress."""
-    import ObjectsFem
+def _pipeline(doc, analysis, vtu):
+    """A post-processing pipeline of the stressed surface read from ``vtu``
+    (report.stress_vtu: the stresses in MPa, which FreeCAD's own pipeline of the result
+    shows in Pa), coloured by the von Mises stress, in the analysis; the pipeline
+    FreeCAD 1.0 makes of the result itself is kept, hidden. The view is the free end's
+    face seen square-on: the tooth roots' stresses in their colours (an isometric view
+    of the quarter ring shows mostly its unlit bore)."""
+    import ObjectsFem  # noqa: F401  (registers FEM's Python types)
 
-    result = next(o for o in analysis.Group if o.isDerivedFrom("Fem::FemResultObject"))
-    pipe = next((o for o in analysis.Group if o.isDerivedFrom("Fem::FemPostPipeline")), None)
-    if pipe is None:
-        pipe = ObjectsFem.makePostVtkResult(doc, result)
-        analysis.addObject(pipe)
-    view = pipe.ViewObject
-    view.DisplayMode = "Surface"
-    pipe.load(result)
+    for obj in analysis.Group:  # the meshes and 1.0's own pipeline would hide it
+        if obj.isDerivedFrom("Fem::FemMeshObject") or obj.isDerivedFrom("Fem::FemPostPipeline"):
+            if obj.ViewObject is not None:
+                obj.ViewObject.Visibility = False
+    pipe = doc.addObject("Fem::FemPostPipeline", "StressSurface")
+    pipe.Label = "Flexspline stress (MPa)"
+    analysis.addObject(pipe)
+    pipe.read(vtu)
     pipe.recompute()
-    pipe.recomputeChildren()
     doc.recompute()
-    QtGui.QApplication.processEvents()
-    fields = view.getEnumerationsOfProperty("Field") or []
-    for name in ("von Mises Stress", "vonMises"):
-        if name in fields:
-            view.Field = name
-            break
-    if hasattr(view, "updateColorBars"):
-        view.updateColorBars()
-    view.Visibility = True
-    for obj in analysis.Group:  # the meshes would hide the coloured surface
-        if obj.isDerivedFrom("Fem::FemMeshObject") and obj.ViewObject is not None:
-            obj.ViewObject.Visibility = False
+    view = pipe.ViewObject
+    if view is not None:
+        view.DisplayMode = "Surface"
+        QtGui.QApplication.processEvents()
+        fields = view.getEnumerationsOfProperty("Field") or []
+        if stress_vtu.FIELDS[0] in fields:
+            view.Field = stress_vtu.FIELDS[0]
+        view.Visibility = True
     return pipe
+
+
+def _look_at_free_end(doc):
+    """The document's 3D view square-on to the model's free end (+Z), fitted, at once
+    (FreeCAD 1.0 animates a change of view: a picture taken next showed the old one)."""
+    gui_doc = Gui.getDocument(doc.Name)
+    view = gui_doc.ActiveView if gui_doc is not None else None
+    if view is None or not hasattr(view, "viewTop"):
+        return
+    animated = view.isAnimationEnabled() if hasattr(view, "isAnimationEnabled") else False
+    if animated:
+        view.setAnimationEnabled(False)
+    view.viewTop()
+    view.fitAll()
+    if animated:
+        view.setAnimationEnabled(True)
 
 
 def run(drive, mesh="default", workdir=None):
@@ -85,12 +100,15 @@ def run(drive, mesh="default", workdir=None):
         dialog.close()
     for obj in earlier:
         fem._remove_tree(doc, obj)
-    _pipeline(doc, analysis)
+    vtu = stress_vtu.write(os.path.join(workdir, "stress_surface.vtu"), arrays["points"], arrays["tensor"],
+                           arrays["surface"])
+    _pipeline(doc, analysis, vtu)
     for obj in [drive] + [doc.getObject(getattr(drive, p, "") or "") for p in ("FlexsplineBody",
                                                                              "WaveGeneratorBody",
                                                                              "ToothSpaceSketch")]:
         if obj is not None and obj.ViewObject is not None:
             obj.ViewObject.Visibility = False  # the stress model sits where the drive is
+    _look_at_free_end(doc)
     png = os.path.join(workdir, "stress.png")
     stress_plots.stress_figure(result.design, settings, figures, arrays["points"], arrays["tensor"],
                                arrays["triangles"], png)
@@ -98,5 +116,6 @@ def run(drive, mesh="default", workdir=None):
     App.Console.PrintMessage(
         f"Flexspline stress ({figures['nodes']} nodes, {figures['timings']['total']:.0f} s): largest von Mises "
         f"{vm['value']:.1f} MPa at the {vm['where']}; fatigue safety factor {fat['safety_factor']:.2f} "
-        f"({fat['formula']}); picture {png}. The drive is hidden: show it again with Space.\n")
+        f"({fat['formula']}); picture {png}; the coloured surface in MPa {vtu}. The drive is hidden: show it "
+        "again with Space.\n")
     return figures

@@ -41,11 +41,6 @@ FORM_WORDS = {"double_arc": "double circular arc", "tri_arc": "three circular ar
               "s_tooth": "S-tooth (Ishikawa)", "custom": "custom: points, a file or a sketch"}
 
 
-def words(param):
-    """The label of a parameter without its unit (what messages name)."""
-    return re.sub(r" \[[^]]*\]$", "", param.label())
-
-
 class DecimalFilter(QtCore.QObject):
     """Enter refreshes instead of closing the panel; a typed ',' is a decimal point."""
 
@@ -361,9 +356,6 @@ class HarmonicDriveTaskPanel:
     def changed(self, *args):
         self.timer.start(DEBOUNCE_MS)
 
-    def _key(self, path):
-        return "tooth." + path[2] if path[0] == "tooth" else path[0]
-
     def field_errors(self):
         """{property name: message} of every field that is bad on its own (its range)."""
         form = self.form_name()
@@ -374,17 +366,17 @@ class HarmonicDriveTaskPanel:
             try:
                 param.check(self._read(widget, param))
             except DesignError as exc:
-                bad[name] = f"{words(param)}: {str(exc).split(': ', 1)[1]}"
+                bad[name] = f"{param.words()}: {str(exc).split(': ', 1)[1]}"
         return bad
 
     def in_words(self, exc):
         """The engine's message with the key replaced by the label on screen."""
         text = str(exc)
         for name, (_, param, path) in self.fields.items():
-            key = self._key(path)
+            key = schema.key_of(path)
             if exc.parameter == key:
-                text = f"{words(param)}: {text.split(': ', 1)[1]}"
-            text = re.sub(rf"(?<![\w.]){re.escape(key)}(?![\w])", words(param), text)
+                text = f"{param.words()}: {text.split(': ', 1)[1]}"
+            text = re.sub(rf"(?<![\w.]){re.escape(key)}(?![\w])", param.words(), text)
         return text
 
     def _mark(self, names):
@@ -401,7 +393,7 @@ class HarmonicDriveTaskPanel:
             design = Design.from_dict(self.design_dict())
             result = run_design(design)
         except DesignError as exc:
-            names = [n for n, (_, _, path) in self.fields.items() if self._key(path) == exc.parameter]
+            names = [n for n, (_, _, path) in self.fields.items() if schema.key_of(path) == exc.parameter]
             return self._invalid(names, [self.in_words(exc)])
         self.valid = True
         self.message.setText("")

@@ -158,6 +158,16 @@ def test_cli_writes_report_picture_and_document(tmp_path):
     assert (out / "stress.png").stat().st_size > 20000
     assert (out / "stress.FCStd").exists() and (out / "calculix" / "StressMesh.inp").exists()
     assert "thin-ring check" in proc.stdout
+    # the outside's stresses in MPa: the largest von Mises of the model is on its surface
+    # (a bent ring; the file has the corner nodes, the report every node, the midside ones
+    # too: within 1 %), and the surface closes (every edge of its triangles shared by two)
+    import xml.etree.ElementTree as ET
+    piece = ET.parse(out / "stress_surface.vtu").getroot().find("UnstructuredGrid/Piece")
+    arrays = {a.get("Name"): np.array(a.text.split(), dtype=float) for a in piece.iter("DataArray")}
+    assert 0.99 * report["von_mises"]["value"] <= arrays["von Mises stress (MPa)"].max() <= report["von_mises"]["value"]
+    tri = arrays["connectivity"].astype(int).reshape(-1, 3)
+    edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+    assert set(np.unique(edges, axis=0, return_counts=True)[1]) == {2}
 
 
 def test_cli_bad_setting_is_one_line_exit_2(tmp_path):

@@ -99,3 +99,73 @@ def test_the_share_moves_within_its_stage_and_never_reaches_the_next():
     shares = [calculix.solve_share(stage, t, threads=2) for t in (0, 1, 5, 30, 1e4)]
     assert shares[0] == stage.start and all(a < b for a, b in zip(shares, shares[1:]))
     assert shares[-1] < stage.end
+
+
+def _kuhn_box(nx, ny, nz, sizes):
+    """A box of nx x ny x nz cells of sizes (a, b, c), each cell cut into the six
+    tetrahedra of Kuhn's triangulation (shared faces match across cells), corners
+    shuffled in each tetrahedron so that orientation is not given away."""
+    a, b, c = sizes
+    grid = np.stack(np.meshgrid(np.arange(nx + 1) * a / nx, np.arange(ny + 1) * b / ny,
+                                np.arange(nz + 1) * c / nz, indexing="ij"), -1).reshape(-1, 3)
+
+    def node(i, j, k):
+        return (i * (ny + 1) + j) * (nz + 1) + k
+
+    rng = np.random.default_rng(7)
+    tets = []
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                for order in ((0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)):
+                    p = [0, 0, 0]
+                    path = [node(i, j, k)]
+                    for axis in order:  # one step along each axis: a monotone path of the cube
+                        p[axis] += 1
+                        path.append(node(i + p[0], j + p[1], k + p[2]))
+                    tets.append(rng.permutation(path))
+    return grid, np.array(tets)
+
+
+@pytest.mark.parametrize("cells, sizes", [((1, 1, 1), (1.0, 1.0, 1.0)), ((3, 2, 4), (2.0, 0.5, 1.5))])
+def test_the_outside_of_a_meshed_box_is_its_surface_turned_out(cells, sizes):
+    """Against the box itself: the outside triangles cover its six faces (area
+    2 (ab + bc + ca), two triangles per face of a boundary cell), each lies on a face
+    of the box with its normal pointing out, and the divergence theorem over them gives
+    the box's volume abc."""
+    xyz, tets = _kuhn_box(*cells, sizes)
+    tri = calculix.boundary_triangles(tets, xyz)
+    nx, ny, nz = cells
+    a, b, c = sizes
+    assert len(tri) == 4 * (nx * ny + ny * nz + nz * nx)
+    p0, p1, p2 = xyz[tri[:, 0]], xyz[tri[:, 1]], xyz[tri[:, 2]]
+    n = np.cross(p1 - p0, p2 - p0) / 2  # area-weighted normals
+    assert np.linalg.norm(n, axis=1).sum() == pytest.approx(2 * (a * b + b * c + c * a))
+    centroid = (p0 + p1 + p2) / 3
+    assert np.all(np.einsum("ij,ij->i", n, centroid - np.array(sizes) / 2) > 0)  # outward
+    assert np.einsum("ij,ij->", n, centroid) / 3 == pytest.approx(a * b * c)
+
+
+def test_the_vtu_holds_the_surface_and_its_stresses_in_mpa(tmp_path):
+    """The file read back with an XML parser: the nodes the triangles use, renumbered,
+    and at each the von Mises and largest principal stress of its tensor (a uniaxial
+    100 MPa: both 100; pure shear 50 MPa: sqrt(3) x 50 and 50)."""
+    import xml.etree.ElementTree as ET
+    from freecad_harmonic.report import stress_vtu
+
+    xyz, tets = _kuhn_box(1, 1, 1, (1.0, 1.0, 1.0))
+    tri = calculix.boundary_triangles(tets, xyz)
+    tensor = np.zeros((len(xyz), 6))
+    tensor[::2, 0] = 100.0  # uniaxial
+    tensor[1::2, 3] = 50.0  # shear
+    path = stress_vtu.write(str(tmp_path / "s.vtu"), xyz, tensor, tri)
+    piece = ET.parse(path).getroot().find("UnstructuredGrid/Piece")
+    arrays = {a.get("Name"): np.array(a.text.split(), dtype=float) for a in piece.iter("DataArray")}
+    used = np.unique(tri)
+    assert int(piece.get("NumberOfPoints")) == len(used) and int(piece.get("NumberOfCells")) == len(tri)
+    assert np.allclose(arrays["Points"].reshape(-1, 3), xyz[used])
+    vm = arrays["von Mises stress (MPa)"]
+    shear = used % 2 == 1
+    assert np.allclose(vm[~shear], 100.0) and np.allclose(vm[shear], 50.0 * np.sqrt(3))
+    assert np.allclose(arrays["largest principal stress (MPa)"][shear], 50.0)
+    assert np.array_equal(np.sort(np.unique(arrays["connectivity"])), np.arange(len(used)))

@@ -34,11 +34,13 @@ def report_view_text():
     return ""
 
 
-def shot3d(name):
+def shot3d(name, keep=False):
+    """The 3D view as a picture: isometric and fitted, or as the command left it."""
     Gui.Selection.clearSelection()
     view = Gui.ActiveDocument.ActiveView
-    view.viewIsometric()
-    view.fitAll()
+    if not keep:
+        view.viewIsometric()
+        view.fitAll()
     QtGui.QApplication.processEvents()
     path = os.path.join(OUT, name)
     view.saveImage(path, 1200, 900, "White")
@@ -350,7 +352,9 @@ def main():
         report["stress_group"] = sorted(o.TypeId for o in analysis.Group) if analysis else []
         report["stress_safety"] = analysis.FatigueSafetyFactor if analysis else None
         report["stress_drive_status"] = drive.Status
-        report["view_stress"] = shot3d("view_stress.png")
+        shown = [o for o in analysis.Group if o.isDerivedFrom("Fem::FemPostPipeline") and o.ViewObject.Visibility]
+        report["stress_shown"] = [(o.Label, o.ViewObject.Field) for o in shown]
+        report["view_stress"] = shot3d("view_stress.png", keep=True)  # as the command shows it
         step("stress")
 
         # the tooth loads: one coloured face per flexspline tooth, seen from the front

@@ -144,6 +144,12 @@ def test_stress_command_shows_the_result_pipeline(session):
     assert session["stress_safety"] > 1
     assert session["stress_drive_status"].startswith("ok")
     assert non_background(session["view_stress"]) > 0.02
+    # one pipeline shown: the surface in MPa (FreeCAD's own of the result is in Pa), seen
+    # square-on to the free end with the stresses in their colours
+    assert session["stress_shown"] == [["Flexspline stress (MPa)", "von Mises stress (MPa)"]]
+    from matplotlib.image import imread
+    img = imread(session["view_stress"])[..., :3]
+    assert ((img.max(-1) - img.min(-1)) > 0.3).mean() > 0.02
     # the bar moves while CalculiX solves, with its own stages in words
     solving = [(f, s) for f, s in session["stress_bar"] if s.startswith("solving (CalculiX): ")]
     shares = [f for f, _ in solving]
