@@ -20,10 +20,11 @@ tip clearance at the minor axis >= ``tip_clearance`` m (default: the verdict's
 ``min_ratcheting`` N m and rated torque >= ``min_rated`` N m. Designs the engine
 refuses are worst.
 
-Method: scipy's differential evolution (fixed seed, deferred updating so that the
-result does not depend on how many processes evaluate a generation; the starting
-design is a member of the first population), then a bounded Nelder-Mead polish of
-the best. The objective is
+Method: differential evolution (:mod:`.evolution`: DE/best/1/bin with scipy's
+defaults, every draw from one seeded stream, so that a seed gives the same designs
+with every numpy and scipy; deferred updating, so that the result does not depend on
+how many processes evaluate a generation; the starting design is a member of the
+first population), then a bounded Nelder-Mead polish of the best (scipy). The objective is
 
     J = -goal (or +gap) for a feasible design,
     J = PENALTY (1 + sum of the constraint violations in m) otherwise,
@@ -37,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import ratings, study
+from . import evolution, ratings, study
 from . import verdict as verdicts
 from .design import OMEGA_WINDOW
 from .errors import DesignError
@@ -226,7 +227,7 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
     ``budget`` (s) the run is first estimated from its start design
     (:func:`.study.check_budget`) and refused beyond it.
     """
-    from scipy.optimize import differential_evolution, minimize
+    from scipy.optimize import minimize
 
     n = len(problem.variables)
     total = designs(problem, popsize, maxiter, polish)
@@ -288,13 +289,10 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
 
     try:
         try:
-            res = differential_evolution(
-                lambda x: evaluate([x])[0], problem.bounds, seed=seed, popsize=popsize, maxiter=maxiter,
-                updating="deferred", workers=lambda f, xs: evaluate(list(xs)), polish=False, x0=x0,
-                init="latinhypercube", tol=0.0, atol=0.0, callback=generation)
-            status = state["stopped"] or ("converged" if res.success and res.nit < maxiter else
-                                          f"{res.nit} generations done")
-            best_x = tuple(float(v) for v in res.x)
+            x, _, generations = evolution.evolve(evaluate, problem.bounds, x0, seed, popsize, maxiter,
+                                                 callback=lambda: generation(None))
+            status = state["stopped"] or f"{generations} generations done"
+            best_x = tuple(x)
         except Cancelled:
             status, best_x = "cancelled", None
         if polish and status != "cancelled" and seen[best_x][0] < PENALTY:
