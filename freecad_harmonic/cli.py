@@ -378,7 +378,7 @@ def cmd_build(args):
     headless.build(data, cad, args.out, inputs=_inputs(args, data), stl=args.stl, flexspline=args.flexspline,
                    dxf_polyline=args.dxf_polyline, check_interference=args.check_interference,
                    wave_generator_body=args.wave_generator_body, make_assembly=args.assembly,
-                   drawings=args.drawings, edm_tolerance=args.edm_tolerance)
+                   drawings=args.drawings, edm_tolerance=args.edm_tolerance, stl_tolerance=args.stl_tolerance)
     return 0
 
 
@@ -558,6 +558,8 @@ def parser():
                            epilog=_forms_help(), formatter_class=fmt)
     _add_design_options(build)
     build.add_argument("--stl", action="store_true", help="also write STL files")
+    build.add_argument("--stl-tolerance", type=float, default=0.0, metavar="MM",
+                       help="largest distance of the STL's facets from the exact surfaces (mm; default 0: m / 50)")
     build.add_argument("--flexspline", action="store_true", help="also build the flexspline body")
     build.add_argument("--wave-generator-body", action="store_true", help="also build the wave-generator body")
     build.add_argument("--dxf-polyline", action="store_true",

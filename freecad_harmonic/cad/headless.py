@@ -24,13 +24,15 @@ CAD_KEYS = ("outer_diameter",) + tuple(bodydims.PROPORTIONS)
 
 
 def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wave_generator_body=False,
-          dxf_polyline=False, check_interference=False, make_assembly=False, drawings=False, edm_tolerance=0.0):
+          dxf_polyline=False, check_interference=False, make_assembly=False, drawings=False, edm_tolerance=0.0,
+          stl_tolerance=0.0):
     """Build the drive of a design dict (the JSON contract) and write its files into
     ``out`` (atomically: a failed build leaves an existing folder as it was).
     ``cad`` holds the CAD-only keys (CAD_KEYS); ``inputs``: the files read (never
     replaced, see report.outputs). ``drawings``: the TechDraw pages of the circular
     spline and the flexspline in drive.FCStd (cad.drawings); ``edm_tolerance``: of
-    bore_edm.dxf's arcs (mm, 0: m / 200). Returns the paths written."""
+    bore_edm.dxf's arcs (mm, 0: m / 200); ``stl_tolerance``: the STL files' chord
+    tolerance (mm, 0: m / 50). Returns the paths written."""
     from ..core import Design, arcs
     from ..report import files, outputs, profile_export
 
@@ -39,6 +41,7 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
     bodydims.check(design, **{k: v for k, v in cad.items() if k in bodydims.PROPORTIONS})
     bodydims.check_given({k: v for k, v in cad.items() if k not in bodydims.PROPORTIONS})
     arcs.check_tolerance(edm_tolerance, design.module)
+    chord = check_stl_tolerance(stl_tolerance, design.module)
     outer = cad.get("outer_diameter") or 0.0
     if outer and outer <= 2 * design.r_g:
         raise DesignError("outer_diameter", f"{outer:g} mm: allowed above the circular spline's pitch diameter "
@@ -96,7 +99,7 @@ def build(data, cad=None, out="out", inputs=(), stl=False, flexspline=False, wav
                         [f"{name}_{part}" for part in bodies.wave_generator_parts(result.design, len(solids))]
                     for part, solid in zip(names, solids):
                         path = os.path.join(tmp, f"{part}.stl")
-                        export_stl(solid if len(solids) > 1 else body.Shape, path, result.design.module)
+                        export_stl(solid if len(solids) > 1 else body.Shape, path, result.design.module, chord)
                         written.append(path)
             written += list(files.write_envelope_outputs(result, tmp).values())
             from ..report import plots
@@ -148,10 +151,28 @@ def check_solid(name, body, count=1):
 #: STL chord tolerance, in multiples of the module (0.02 mm at m = 1, 4 µm at m = 0.2):
 #: far below a printer's resolution
 STL_TOLERANCE = 0.02
+#: the chord tolerance a user may ask for, in multiples of the module (4 to 20 µm at
+#: m = 0.2): the meshes are checked closed and free of self-intersections there; finer,
+#: the prism mesher's caps cross themselves (measured at m / 100 on the default
+#: flexspline and at m / 200 on the circular spline), coarser the teeth lose their shape
+STL_RANGE = (STL_TOLERANCE, 0.1)
 
 
-def export_stl(shape, path, module):
-    """STL of ``shape`` within a chord tolerance of STL_TOLERANCE m. A prism along Z (the
+def check_stl_tolerance(tol, module):
+    """The STL chord tolerance (mm): ``tol``, or STL_TOLERANCE m when it is 0; one
+    line naming the range otherwise."""
+    if not tol:
+        return STL_TOLERANCE * module
+    low, high = STL_RANGE[0] * module, STL_RANGE[1] * module
+    if not low <= tol <= high:
+        raise DesignError("stl_tolerance", f"{tol:g} mm: allowed 0 (= m / {1 / STL_TOLERANCE:g}) or "
+                          f"{STL_RANGE[0]:g} m <= stl_tolerance <= {STL_RANGE[1]:g} m ({low:g} to {high:g} mm)")
+    return tol
+
+
+def export_stl(shape, path, module, tolerance=0.0):
+    """STL of ``shape`` within a chord tolerance of ``tolerance`` mm (0: STL_TOLERANCE m,
+    see :func:`check_stl_tolerance`). A prism along Z (the
     circular spline, a ring flexspline, a wave generator's parts) is meshed from its
     section: each bottom face's wires discretised to the tolerance and joined into
     polygons with their holes (shapely); the two caps are OCC's triangulation of those
@@ -163,7 +184,7 @@ def export_stl(shape, path, module):
     Other solids (a cup or hat) go to OCC's mesher."""
     import MeshPart
 
-    tol = STL_TOLERANCE * module
+    tol = check_stl_tolerance(tolerance, module)
     mesh = _prism_mesh(shape, tol)
     if mesh is None:
         mesh = MeshPart.meshFromShape(Shape=shape, LinearDeflection=tol, AngularDeflection=0.35, Relative=False)

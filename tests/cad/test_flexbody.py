@@ -3,6 +3,7 @@
 bodies (valid single solids that survive a STEP round trip, dimensions from the
 stated proportions), and the interference check of a coned cup."""
 import math
+import os
 
 import numpy as np
 import pytest
@@ -121,22 +122,43 @@ def test_real_wave_generators_are_drawn_as_built(kind):
 
 
 def test_stl_is_small_closed_and_within_its_tolerance(drive, tmp_path):
-    """The circular spline's STL: one closed, oriented mesh without non-manifold edges or
-    self-intersections, its volume within tolerance x perimeter x width of the exact
-    one (every chord is within the tolerance of the section's boundary), a few MB."""
+    """The circular spline's STL, at the default chord tolerance (m / 50, the finest
+    allowed) and at the coarsest (m / 10): one closed, oriented mesh without
+    non-manifold edges or self-intersections, its volume within tolerance x perimeter x
+    width of the exact one (every chord is within the tolerance of the section's
+    boundary), a few MB; the coarse one has fewer facets (chords grow as the square root
+    of the tolerance)."""
     import Mesh
-    from freecad_harmonic.cad.headless import STL_TOLERANCE, export_stl
+    from freecad_harmonic.cad.headless import STL_RANGE, STL_TOLERANCE, export_stl
 
     m = drive.Proxy.result(drive).design.module
-    path = tmp_path / "cs.stl"
-    export_stl(drive.Shape, str(path), m)
-    mesh = Mesh.Mesh(str(path))
-    assert mesh.isSolid() and not mesh.hasNonManifolds() and not mesh.hasSelfIntersections()
     box = drive.Shape.BoundBox
     bottom = [f for f in drive.Shape.Faces if isinstance(f.Surface, Part.Plane) and abs(f.BoundBox.ZMax - box.ZMin) < 1e-9]
     perimeter = sum(e.Length for f in bottom for e in f.Edges) / 2  # below the boundary's length: a stricter bound
-    assert abs(mesh.Volume - drive.CircularSplineVolume.Value) < STL_TOLERANCE * m * perimeter * box.ZLength
-    assert path.stat().st_size < 5e6
+    facets = []
+    for tol in (0.0, STL_RANGE[1] * m):
+        path = tmp_path / f"cs_{tol:g}.stl"
+        export_stl(drive.Shape, str(path), m, tol)
+        mesh = Mesh.Mesh(str(path))
+        assert mesh.isSolid() and not mesh.hasNonManifolds() and not mesh.hasSelfIntersections()
+        assert abs(mesh.Volume - drive.CircularSplineVolume.Value) < (tol or STL_TOLERANCE * m) * perimeter * box.ZLength
+        assert path.stat().st_size < 5e6
+        facets.append(mesh.CountFacets)
+    assert facets[1] < 0.8 * facets[0]
+
+
+def test_a_bad_stl_tolerance_is_one_line_before_anything_is_built(tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "o"
+    repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "build", "--stl", "--stl-tolerance", "5",
+                           "--out", str(out)], cwd=repo, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "stl_tolerance" in lines[0] and "0.004 to 0.02 mm" in lines[0]  # m / 50 to m / 10
+    assert not out.exists()
 
 
 def test_circular_spline_step_round_trip(drive, tmp_path):
