@@ -52,10 +52,11 @@ def tooth_curve(outline, trim, r_m, module):
     return curve._replace(poles=curve.poles - [0.0, r_m])
 
 
-def _points_curve(points):
-    """Part.BSplineCurve interpolating the points (n, 2) in order (open)."""
+def _points_curve(points, periodic=False):
+    """Part.BSplineCurve interpolating the points (n, 2) in order: open, or closed
+    (periodic) through the last point back to the first."""
     spline = Part.BSplineCurve()
-    spline.interpolate([App.Vector(float(x), float(y), 0) for x, y in points])
+    spline.interpolate([App.Vector(float(x), float(y), 0) for x, y in points], PeriodicFlag=periodic)
     return spline
 
 
@@ -122,13 +123,6 @@ def flexspline(design, wg, curve, width, progress=0.0, deformed=True):
     return shapes.sector_prism(flexspline_sectors(design, wg, curve, progress, deformed), width)
 
 
-def _closed_curve(points):
-    """One closed (periodic) B-spline edge interpolating the points (n, 2) in order."""
-    spline = Part.BSplineCurve()
-    spline.interpolate([App.Vector(float(x), float(y), 0) for x, y in points], PeriodicFlag=True)
-    return spline.toShape()
-
-
 def _ring(outer, inner, width):
     """Prism of height ``width`` between two closed edges (one face inside, one outside,
     one seam each, as a turned part has)."""
@@ -166,6 +160,6 @@ def wave_generator(design, wg, width, progress=0.0):
     t_b = bearing_thickness(design)
     outer = neutral_offset_curve(wg, design.bore_offset, progress, samples=240)
     inner = neutral_offset_curve(wg, design.bore_offset - t_b, progress, samples=240)
-    outer, inner = _closed_curve(outer), _closed_curve(inner)
+    outer, inner = (_points_curve(c, periodic=True).toShape() for c in (outer, inner))
     bore = Part.Circle(App.Vector(), App.Vector(0, 0, 1), CAM_BORE * design.r_m).toShape()
     return Part.Compound([_ring(inner, bore, width), _ring(outer, inner, width)])

@@ -298,8 +298,9 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         points = xyz[index]
         figures = stress.summarize(design, settings, geometry, points, tensor)
         slice_z = geometry.half_width if cone else 0.0  # a cup's open end, else the middle
-        triangles = calculix.mid_plane_triangles(fea.inp_file_name, node_ids, points, slice_z)
-        surface = calculix.boundary_triangles(calculix.corner_tetrahedra(fea.inp_file_name, node_ids), points)
+        corners = calculix.corner_tetrahedra(fea.inp_file_name, node_ids)  # the input read once for both
+        triangles = calculix.mid_plane_triangles(corners, points, slice_z)
+        surface = calculix.boundary_triangles(corners, points)
         fea.load_results()
         timings["results"] = time.perf_counter() - t0
         timings["total"] = time.perf_counter() - start

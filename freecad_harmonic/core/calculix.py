@@ -113,10 +113,9 @@ def boundary_triangles(tetrahedra, xyz):
     return faces
 
 
-def mid_plane_triangles(inp_path, ids, xyz, z=0.0):
-    """Corner-node triangles (indices into ``ids``) of the tetrahedra's faces that lie
-    in the plane at height z, read from the C3D10 elements of the CalculiX input."""
-    corners = corner_tetrahedra(inp_path, ids)
+def mid_plane_triangles(corners, xyz, z=0.0):
+    """Corner-node triangles (indices into xyz) of the faces of the tetrahedra
+    ``corners`` (:func:`corner_tetrahedra`) that lie in the plane at height z."""
     on = np.abs(xyz[corners, 2] - z) <= 1e-9 * max(1.0, float(np.abs(xyz[:, 2]).max()))
     tri = []
     for drop in range(4):  # the face opposite corner `drop`

@@ -68,7 +68,12 @@ CHOICE_KEYS = ("wave_generator",)
 def keys(design):
     """Every key a study can vary for this design (its tooth form's keys included)."""
     out = [p.key for p in PARAMS if p.choices is None or p.key in CHOICE_KEYS]
-    return out + ["tooth." + p.key for p in FORMS[design.tooth["form"]].PARAMS]
+    return out + ["tooth." + p.key for p in FORMS[_form(design)].PARAMS]
+
+
+def _form(design):
+    """The tooth form of a Design or of its dict (a study's base)."""
+    return (design["tooth"] if isinstance(design, dict) else design.tooth)["form"]
 
 
 def label(design, key):
@@ -79,15 +84,13 @@ def label(design, key):
 
 
 def _spec(design, key):
-    if isinstance(design, dict):
-        design = Design.from_dict(design)
     if key.startswith("tooth."):
-        specs = {p.key: p for p in FORMS[design.tooth["form"]].PARAMS}
+        specs = {p.key: p for p in FORMS[_form(design)].PARAMS}
         spec = specs.get(key[6:])
     else:
         spec = {p.key: p for p in PARAMS}.get(key)
     if spec is None or (spec.choices is not None and key not in CHOICE_KEYS):
-        raise DesignError("param", f"{key!r} cannot be varied for a {design.tooth['form']} tooth: one of "
+        raise DesignError("param", f"{key!r} cannot be varied for a {_form(design)} tooth: one of "
                           + ", ".join(keys(design)))
     return spec
 

@@ -57,7 +57,7 @@ def test_mid_plane_triangles_are_the_faces_in_the_plane(tmp_path):
     path = tmp_path / "job.inp"
     path.write_text(f"*NODE\n1, 0, 0, 0\n*ELEMENT, TYPE=C3D10, ELSET=E\n1, 1, 2, 3, 4, {mids}\n"
                     f"2, 1, 2, 5, 6, {mids}\n*STEP\n")
-    tri = calculix.mid_plane_triangles(str(path), ids, xyz, z=0.0)
+    tri = calculix.mid_plane_triangles(calculix.corner_tetrahedra(str(path), ids), xyz, z=0.0)
     assert sorted(map(sorted, tri.tolist())) == [[0, 1, 2]]
 
 
