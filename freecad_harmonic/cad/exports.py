@@ -1,5 +1,7 @@
 """The drive's exports by file type, for the GUI's Export command and for scripts (no
-Qt): the bore profile as DXF, SVG or CSV, the circular spline as STEP or STL.
+Qt): the bore profile as DXF, SVG or CSV, the circular spline as STEP or STL (the
+STL's chord tolerance is the drive's StlTolerance: 0 is m / 50, see
+cad.headless.check_stl_tolerance).
 
 A name without an extension takes the one of the type chosen in the file dialog
 (:func:`with_extension`); an unknown type is one line (DesignError "export") naming
@@ -9,6 +11,7 @@ import os
 
 from ..core.errors import DesignError
 from ..report import profile_export
+from . import schema
 
 #: extension -> (file-dialog filter, what is written, default file name)
 FORMATS = {
@@ -51,7 +54,7 @@ def default_name(selected_filter):
 
 def export(obj, path):
     """Write the drive ``obj`` to ``path`` by its extension; returns the path."""
-    from .headless import export_stl
+    from .headless import check_stl_tolerance, export_stl
 
     ext = os.path.splitext(path)[1].lower()
     ext = ALIASES.get(ext, ext)
@@ -60,6 +63,9 @@ def export(obj, path):
                           + ", ".join(FORMATS) + " (" + ", ".join(sorted({w for _, w, _ in FORMATS.values()})) + ")")
     result = obj.Proxy.result(obj)
     d = result.design
+    if ext == ".stl":  # the drive's own setting, checked before anything is written
+        chord = check_stl_tolerance(schema.value(obj, "StlTolerance") if hasattr(obj, "StlTolerance") else 0.0,
+                                    d.module, "StlTolerance")
     if ext == ".dxf":  # the exact tooth-space curves
         profile_export.write_dxf(path, result.pieces, d.z_circular, obj.Shape.BoundBox.XMax)
     elif ext in (".svg", ".csv"):  # the bore as points
@@ -71,5 +77,5 @@ def export(obj, path):
     elif ext == ".step":
         obj.Shape.exportStep(path)
     else:
-        export_stl(obj.Shape, path, d.module)
+        export_stl(obj.Shape, path, d.module, chord)
     return path

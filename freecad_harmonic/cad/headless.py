@@ -158,15 +158,16 @@ STL_TOLERANCE = 0.02
 STL_RANGE = (STL_TOLERANCE, 0.1)
 
 
-def check_stl_tolerance(tol, module):
+def check_stl_tolerance(tol, module, name="stl_tolerance"):
     """The STL chord tolerance (mm): ``tol``, or STL_TOLERANCE m when it is 0; one
-    line naming the range otherwise."""
+    line naming the range otherwise (``name``: the setting it names, the command
+    line's key or the drive's StlTolerance)."""
     if not tol:
         return STL_TOLERANCE * module
     low, high = STL_RANGE[0] * module, STL_RANGE[1] * module
     if not low <= tol <= high:
-        raise DesignError("stl_tolerance", f"{tol:g} mm: allowed 0 (= m / {1 / STL_TOLERANCE:g}) or "
-                          f"{STL_RANGE[0]:g} m <= stl_tolerance <= {STL_RANGE[1]:g} m ({low:g} to {high:g} mm)")
+        raise DesignError(name, f"{tol:g} mm: allowed 0 (= m / {1 / STL_TOLERANCE:g}) or "
+                          f"{STL_RANGE[0]:g} m <= {name} <= {STL_RANGE[1]:g} m ({low:g} to {high:g} mm)")
     return tol
 
 

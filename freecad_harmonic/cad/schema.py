@@ -51,6 +51,8 @@ INPUTS = [
      "wave-generator angles (WaveGeneratorAngle, + half a pitch, + 45 deg)"),
     ("LoadTorque", "App::PropertyFloat", "Load",
      "torque on the flexspline (N m) of the load figures and the tooth colours"),
+    ("StlTolerance", "App::PropertyLength", "Export",
+     "chord tolerance of the Export command's STL (0: m / 50; allowed m / 50 to m / 10)"),
 ]
 #: the frames the bodies can be built in (BodyFrames)
 BODY_FRAMES = ("circular spline", "own")

@@ -51,3 +51,31 @@ def test_an_unknown_type_is_one_line_and_writes_nothing(drive, tmp_path):
         exports.export(drive, str(tmp_path / "drive.iges"))
     assert err.value.parameter == "export" and "\n" not in str(err.value) and ".step" in str(err.value)
     assert not os.listdir(tmp_path)
+
+
+def test_the_stl_takes_the_drives_tolerance(drive, tmp_path):
+    """StlTolerance (the Export group): m / 10 gives a coarser mesh than the default
+    m / 50, every vertex of both within its tolerance of the solid and both closed; a
+    tolerance outside m / 50 .. m / 10 is one line naming StlTolerance and its range,
+    and nothing is written."""
+    import Mesh
+    import Part
+
+    m = drive.Proxy.result(drive).design.module
+    fine = Mesh.Mesh(exports.export(drive, str(tmp_path / "fine.stl")))
+    drive.StlTolerance = m / 10
+    coarse = Mesh.Mesh(exports.export(drive, str(tmp_path / "coarse.stl")))
+    assert fine.isSolid() and coarse.isSolid()
+    assert coarse.CountFacets < 0.8 * fine.CountFacets
+    for mesh, tol in ((fine, m / 50), (coarse, m / 10)):
+        for p in mesh.Points[::97]:
+            gap = drive.Shape.distToShape(Part.Vertex(p.x, p.y, p.z))[0]
+            assert gap <= tol * 1.01
+    for bad in (m / 500, m):
+        drive.StlTolerance = bad
+        with pytest.raises(DesignError) as err:
+            exports.export(drive, str(tmp_path / "bad.stl"))
+        text = str(err.value)
+        assert err.value.parameter == "StlTolerance" and "\n" not in text and "m / 50" in text and "0.1 m" in text
+    assert not (tmp_path / "bad.stl").exists()
+    drive.StlTolerance = 0
