@@ -41,6 +41,8 @@ def stages(title, d, repeat=15):
     print(f"{title} ({d.steps} sampled positions, {d.rays + 1} rays), median of {repeat} runs:")
     for stage in runs[0]:
         print(f"   {stage:12s} {statistics.median(r[stage] for r in runs) * 1e3:8.1f} ms")
+    print(f"   run_design, all of it (the omega* band's ends, the workshop figures): "
+          f"{median_ms(lambda: run_design(d), repeat):.1f} ms")
 
 
 def default_design():

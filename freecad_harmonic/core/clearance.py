@@ -61,7 +61,11 @@ class Curves:
         theta = np.arctan2(p[:, 0], p[:, 1])
         order = np.argsort(theta, kind="stable")
         self.p, self.theta, self.r = p[order], theta[order], np.hypot(*p[order].T)
-        self.tree = cKDTree(self.p)
+        # unbalanced and uncompacted: the same nearest points, queried 1.66x faster
+        # (the default sweep's 37,829 queries: 30.5 against 50.6 ms, the fastest of 12
+        # interleaved runs; a query on every core gains 1.13x more and was left out,
+        # the studies already run one design per core)
+        self.tree = cKDTree(self.p, balanced_tree=False, compact_nodes=False)
 
     def nearest(self, q):
         """(signed distance, nearest point of the polyline) of points q (n, 2): the
