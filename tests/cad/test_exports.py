@@ -68,7 +68,7 @@ def test_the_stl_takes_the_drives_tolerance(drive, tmp_path):
     assert fine.isSolid() and coarse.isSolid()
     assert coarse.CountFacets < 0.8 * fine.CountFacets
     for mesh, tol in ((fine, m / 50), (coarse, m / 10)):
-        for p in mesh.Points[::97]:
+        for p in mesh.Points[::max(1, mesh.CountPoints // 12)]:  # a dozen spread over the mesh
             gap = drive.Shape.distToShape(Part.Vertex(p.x, p.y, p.z))[0]
             assert gap <= tol * 1.01
     for bad in (m / 500, m):

@@ -53,7 +53,10 @@ def run(doc, design, tmp_path, **settings):
 
 
 @needs_fem
-@given(z=st.sampled_from([80, 160, 400, 1200]), m=st.sampled_from([0.05, 0.5, 5.0, 50.0]),
+# Z_F up to 400 (r / t = Z_F / 4 up to 100): the ring's elements grow with Z_F, 1200 teeth
+# took 173 s and 386,000 nodes on the 2-core CI machine (400: 17 s), and drawn twice it
+# held up the whole suite by six minutes
+@given(z=st.sampled_from([80, 160, 400]), m=st.sampled_from([0.05, 0.5, 5.0, 50.0]),
        omega=st.floats(0.8, 1.2), cosine=st.booleans())
 @hsettings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 def test_plain_ring_agrees_with_thin_ring_theory_at_any_size(doc, tmp_path_factory, z, m, omega, cosine):
