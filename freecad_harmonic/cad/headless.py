@@ -16,6 +16,7 @@ import os
 from ..core import bodydims, interrupts, rims
 from ..core.errors import DesignError
 from ..core.flexspline import output_turn
+from ..core.params import module_share
 from . import freecad_path
 
 #: CAD-only keys of the design file: the circular spline's outer diameter and the
@@ -162,13 +163,7 @@ def check_stl_tolerance(tol, module, name="stl_tolerance"):
     """The STL chord tolerance (mm): ``tol``, or STL_TOLERANCE m when it is 0; one
     line naming the range otherwise (``name``: the setting it names, the command
     line's key or the drive's StlTolerance)."""
-    if not tol:
-        return STL_TOLERANCE * module
-    low, high = STL_RANGE[0] * module, STL_RANGE[1] * module
-    if not low <= tol <= high:
-        raise DesignError(name, f"{tol:g} mm: allowed 0 (= m / {1 / STL_TOLERANCE:g}) or "
-                          f"{STL_RANGE[0]:g} m <= {name} <= {STL_RANGE[1]:g} m ({low:g} to {high:g} mm)")
-    return tol
+    return module_share(name, tol, module, 1 / STL_TOLERANCE, *STL_RANGE)
 
 
 def export_stl(shape, path, module, tolerance=0.0):

@@ -30,6 +30,7 @@ import numpy as np
 from scipy.interpolate import BSpline
 
 from .errors import DesignError
+from .params import module_share
 
 #: one arc of a chain: centre (x, y), radius > 0, start and end point, ccw (bool)
 ArcSeg = namedtuple("ArcSeg", "centre radius start end ccw")
@@ -55,13 +56,7 @@ def default_tolerance(module):
 
 def check_tolerance(tol, module):
     """tol (mm), or the default when it is 0; one line naming the range otherwise."""
-    if not tol:
-        return default_tolerance(module)
-    low, high = EDM_RANGE[0] * module, EDM_RANGE[1] * module
-    if not low <= tol <= high:
-        raise DesignError("edm_tolerance", f"{tol:g} mm: allowed 0 (= m / {EDM_DIVISOR:g}) or "
-                          f"{EDM_RANGE[0]:g} m <= edm_tolerance <= {EDM_RANGE[1]:g} m ({low:g} to {high:g} mm)")
-    return tol
+    return module_share("edm_tolerance", tol, module, EDM_DIVISOR, *EDM_RANGE)
 
 
 def _unit(v):

@@ -104,3 +104,16 @@ def check_all(specs, values, where):
         except DesignError as exc:
             raise DesignError(where + p.key, str(exc).split(": ", 1)[1]) from None
     return out
+
+
+def module_share(name, value, module, divisor, low, high):
+    """A length (mm) that follows the module, such as a tolerance: ``value``, or
+    m / ``divisor`` when it is 0; outside ``low`` m .. ``high`` m one DesignError line
+    naming ``name``, both forms of the default and the range in mm."""
+    if not value:
+        return module / divisor
+    lo, hi = low * module, high * module
+    if not lo <= value <= hi:
+        raise DesignError(name, f"{value:g} mm: allowed 0 (= m / {divisor:g}) or "
+                          f"{low:g} m <= {name} <= {high:g} m ({lo:g} to {hi:g} mm)")
+    return value
