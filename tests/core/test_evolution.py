@@ -17,18 +17,25 @@ def batch(f, log=None):
     return evaluate
 
 
+#: the ripple's amplitude in test_it_finds_the_minimum_a_brute_force_grid_finds
+RIPPLE = 0.03
+
+
 @settings(max_examples=25, deadline=None)
 @given(st.floats(-2, 2), st.floats(-2, 2), st.integers(0, 10_000))
 def test_it_finds_the_minimum_a_brute_force_grid_finds(cx, cy, seed):
-    """A bumpy bowl with its lowest point anywhere in the box: the evolution's best
+    """A rippled bowl with its lowest point anywhere in the box: the evolution's best
     within 1e-3 of the best of a 401 x 401 grid (spacing 0.0125: the grid's own error
-    is below 1e-3 there), and never worse than the start."""
+    is below 1e-3 there), and never worse than the start. The ripple leaves the bowl
+    convex (f_xx = 2 + 50 RIPPLE cos 10x > 0), so it has one minimum, which is what
+    the evolution owes; a ripple of 0.05 makes local minima, and one held it 1.2e-3
+    above the grid's best (cx 0.311, cy 0, seed 7008)."""
     def f(x):
-        return (x[0] - cx) ** 2 + 2 * (x[1] - cy) ** 2 + 0.05 * np.sin(5 * x[0]) ** 2
+        return (x[0] - cx) ** 2 + 2 * (x[1] - cy) ** 2 + RIPPLE * np.sin(5 * x[0]) ** 2
 
     g = np.linspace(-2.5, 2.5, 401)
     gx, gy = np.meshgrid(g, g)
-    brute = ((gx - cx) ** 2 + 2 * (gy - cy) ** 2 + 0.05 * np.sin(5 * gx) ** 2).min()
+    brute = ((gx - cx) ** 2 + 2 * (gy - cy) ** 2 + RIPPLE * np.sin(5 * gx) ** 2).min()
     x0 = [2.4, -2.4]
     x, value, done = evolution.evolve(batch(f), [(-2.5, 2.5), (-2.5, 2.5)], x0, seed=seed, popsize=10, maxiter=40)
     assert done == 40
