@@ -49,13 +49,9 @@ EDM_DIVISOR = 200.0
 EDM_RANGE = (1e-4, 0.05)
 
 
-def default_tolerance(module):
-    """The arc chain's default tolerance (mm): m / EDM_DIVISOR."""
-    return module / EDM_DIVISOR
-
-
 def check_tolerance(tol, module):
-    """tol (mm), or the default when it is 0; one line naming the range otherwise."""
+    """tol (mm), or the default m / EDM_DIVISOR when it is 0; one line naming the
+    range otherwise."""
     return module_share("edm_tolerance", tol, module, EDM_DIVISOR, *EDM_RANGE)
 
 

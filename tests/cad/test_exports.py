@@ -55,7 +55,8 @@ def test_an_unknown_type_is_one_line_and_writes_nothing(drive, tmp_path):
 
 def test_the_stl_takes_the_drives_tolerance(drive, tmp_path):
     """StlTolerance (the Export group): m / 10 gives a coarser mesh than the default
-    m / 50, every vertex of both within its tolerance of the solid and both closed; a
+    m / 50, a dozen vertices spread over each within its tolerance of the solid, both
+    closed; a
     tolerance outside m / 50 .. m / 10 is one line naming StlTolerance and its range,
     and nothing is written."""
     import Mesh
