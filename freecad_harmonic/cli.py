@@ -432,18 +432,30 @@ def _fem_checks(result, mesh, outer, settings):
 
     d = result.design
     material = (settings.youngs_modulus, settings.poisson_ratio)
-    loaded = int(np.argmax(mesh.solve(ratings.STIFFNESS_TORQUES[1])[1]))  # the most loaded pair at 30 N m
+    forces = mesh.solve(ratings.STIFFNESS_TORQUES[1])[1]  # at 30 N m
+    loaded = int(np.argmax(forces))  # the most loaded pair
+    touching = mesh.pairs.height[forces > 0]
+    heights = [float(mesh.pairs.height[loaded])] + list(np.linspace(touching.min(), touching.max(), FLANK_HEIGHTS))
+    teeth = fem_checks.tooth_checks(d, result.outline, heights, material=material)
     checks = {"rim": fem_checks.rim_check(d, result.figures["circular_spline_root_radius"], outer,
                                           material=material),
-              "tooth": fem_checks.tooth_check(d, result.outline, float(mesh.pairs.height[loaded]),
-                                              material=material)}
+              "tooth": teeth[0]}
     if d.body_type != "ring":
         checks["tube"] = fem_checks.tube_check(d, material=material)
     for name, c in checks.items():
         c["formula_over_fem"] = c["formula"] / c["fem"]
         print(f"FEM check, {name}: CalculiX {c['fem']:.4g}, closed formula {c['formula']:.4g} "
               f"({(c['formula_over_fem'] - 1) * 100:+.1f} %)")
+    flank = [c["formula"] / c["fem"] for c in teeth[1:]]
+    checks["tooth_flank"] = {"height_mm": [c["height_mm"] for c in teeth[1:]], "fem": [c["fem"] for c in teeth[1:]],
+                             "formula": [c["formula"] for c in teeth[1:]], "formula_over_fem": flank}
+    print(f"FEM check, tooth over the loaded flank ({heights[1]:.3g} to {heights[-1]:.3g} mm above the root, "
+          f"{FLANK_HEIGHTS} heights): closed formula {(min(flank) - 1) * 100:+.1f} to {(max(flank) - 1) * 100:+.1f} %")
     return checks
+
+
+#: heights of the tooth's FEM check spread over the loaded pairs' contact heights
+FLANK_HEIGHTS = 5
 
 
 def cmd_load(args):

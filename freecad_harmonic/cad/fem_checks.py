@@ -12,13 +12,15 @@ core.rims): each model meshed by Gmsh and solved by CalculiX from decks written 
   axis; its twist per unit torque scaled to the body length L (the twist of a tube is
   linear in its length), against :func:`..core.load.tube_compliance`
   (L / (G 2 pi r_m^3 t)).
-- ``tooth``: the flexspline tooth on a straight rim of one pitch (the tooth outline
-  as it is, in its own frame), plane stress of width b, the rim's lower edge held; a
-  force along the contact normal at the default contact height, spread over the
-  outline vertices within a tenth of a module of it; the deflection along the normal
-  of the tooth's middle at that height per newton, against
-  :func:`..core.load.tooth_compliance` (a Timoshenko cantilever over the outline's
-  widths on its rim as an elastic layer held below, ``depth`` = the rim s).
+- ``tooth``: the flexspline tooth in a straight row of its neighbours on its rim (the
+  tooth outline as it is, in its own frame; TOOTH_SIDES or more teeth each side, enough
+  to reach TOOTH_RIM_REACH rims beyond it), plane stress of width b, the rim's lower
+  edge held; a unit force along the contact normal at a node placed on the flank at the
+  contact height; the deflection along the normal of the tooth's middle at that height
+  per newton, against :func:`..core.load.tooth_compliance` (bending, shear and the
+  root's turn and slide on the rim as an elastic layer held below, ``depth`` = the rim
+  s). The mesh is graded: m / MESH_PER_MODULE near the loaded tooth, GRADE_FAR times
+  coarser from GRADE_REACH m; several heights share one mesh, a CalculiX step each.
 
 Gmsh and CalculiX each run under a time limit (TIMEOUT s) through
 :func:`.programs.run`, killed with their children on timeout or a signal. Their
@@ -120,26 +122,42 @@ def nodes_on(elements, tag):
 
 def read_displacements(path):
     """{node: (ux, uy, uz)} of the last NODE PRINT block of a CalculiX .dat file."""
-    out = {}
+    return read_steps(path)[-1]
+
+
+def read_steps(path):
+    """[{node: (ux, uy, uz)}, ...]: each NODE PRINT block of a CalculiX .dat file, in order."""
+    out = []
     with open(path) as f:
         for line in f:
+            if "displacements" in line:
+                out.append({})
+                continue
             parts = line.split()
-            if len(parts) == 4:
+            if out and len(parts) == 4:
                 try:
-                    out[int(parts[0])] = tuple(float(v) for v in parts[1:])
+                    out[-1][int(parts[0])] = tuple(float(v) for v in parts[1:])
                 except ValueError:
                     continue
     return out
 
 
-def _solve(workdir, deck):
+def _run_ccx(workdir, deck):
     with open(os.path.join(workdir, "model.inp"), "w") as f:
         f.write(deck)
     with open(os.path.join(workdir, "mesh.inp")) as f:
         key = deck + f.read()
     _cached(workdir, "ccx", key, "model.dat",
             lambda: programs.run([_which("ccx"), "-i", "model"], workdir, "ccx", "fem", TIMEOUT, threads=1))
-    return read_displacements(os.path.join(workdir, "model.dat"))
+    return os.path.join(workdir, "model.dat")
+
+
+def _solve_steps(workdir, deck):
+    return read_steps(_run_ccx(workdir, deck))
+
+
+def _solve(workdir, deck):
+    return read_displacements(_run_ccx(workdir, deck))
 
 
 def _mesh(workdir, geo):
@@ -260,55 +278,107 @@ def tube_check(design, workdir=None, material=STEEL, length=None):
             "elements": len(elements), "piece_mm": piece}
 
 
+#: the tooth model's teeth each side of the loaded one: at least TOOTH_SIDES, and enough
+#: that the row reaches TOOTH_RIM_REACH rims beyond the loaded tooth (a thick rim in a
+#: short row bends as a block: rim 5 m, 3 teeth against 13: +45 % at 0.2 of the height)
+TOOTH_SIDES = 3
+TOOTH_RIM_REACH = 3.0
+#: the tooth model's mesh grading: element size m / MESH_PER_MODULE within
+#: GRADE_NEAR m of the loaded tooth's outline, growing to GRADE_FAR times that at
+#: GRADE_REACH m (against a uniform mesh: within 1.6 % at 1/9 of the elements)
+GRADE_NEAR = 0.3
+GRADE_REACH = 3.0
+GRADE_FAR = 4.0
+
+
+def _contact_point(o, height):
+    """The point of the right flank at ``height`` above the root (interpolated on the
+    outline segment that crosses that level, the one nearest the tip if several do) and
+    the outward normal of that segment (unit)."""
+    level = o[:, 1].min() + height
+    tip = int(np.argmax(o[:, 1]))
+    for k in range(tip, len(o) - 1):  # the right flank, from the tip down
+        (x0, y0), (x1, y1) = o[k], o[k + 1]
+        if min(y0, y1) <= level <= max(y0, y1) and y0 != y1:
+            t = (level - y0) / (y1 - y0)
+            tangent = o[k + 1] - o[k]
+            return o[k] + t * tangent, np.array([tangent[1], -tangent[0]]) / np.hypot(*tangent)
+    raise DesignError("height", f"{height:g} mm: allowed within the tooth, 0 to {np.ptp(o[:, 1]):.4g} mm above its root")
+
+
 def tooth_check(design, outline, height=None, workdir=None, material=STEEL):
     """{"fem", "formula"} (mm/N): the flexspline tooth's deflection along the contact
     normal per newton at ``height`` mm above its root (default: the middle of the
-    working flank), module docstring."""
+    working flank), module docstring; :func:`tooth_checks` for one height."""
+    o = np.asarray(outline, dtype=float)
+    height = (o[:, 1].max() - o[:, 1].min()) / 2 if height is None else height
+    return tooth_checks(design, o, [height], workdir, material)[0]
+
+
+def tooth_checks(design, outline, heights, workdir=None, material=STEEL):
+    """:func:`tooth_check` at each of ``heights`` (mm above the root): one mesh, one
+    CalculiX step a height. The row holds the loaded tooth and :data:`TOOTH_SIDES` or
+    more teeth each side on its rim, the rim's lower edge held; the mesh is graded away
+    from the loaded tooth (:data:`GRADE_FAR`)."""
     e, nu = material
     o = np.asarray(outline, dtype=float)
-    root, tip = o[:, 1].min(), o[:, 1].max()
-    height = (tip - root) / 2 if height is None else height
-    right = np.arange(int(np.argmax(o[:, 1])), len(o))
-    k = right[np.argmin(np.abs(o[right, 1] - (root + height)))]
-    point = o[k]
-    tangent = o[min(k + 1, len(o) - 1)] - o[max(k - 1, 0)]
-    normal = np.array([tangent[1], -tangent[0]]) / np.hypot(*tangent)  # out of the tooth (right flank)
+    root = o[:, 1].min()
     bottom = root - design.rim
     h = design.module / MESH_PER_MODULE
     width = o[-1, 0] - o[0, 0]
-    row = np.vstack([o[:-1] - [width, 0.0], o[:-1], o + [width, 0.0]])  # the tooth between its neighbours
-    first = len(o) - 1  # the loaded tooth's first vertex in the row
+    sides = max(TOOTH_SIDES, math.ceil(TOOTH_RIM_REACH * design.rim / width))
+    contacts = [_contact_point(o, height) for height in heights]
+    # the loaded tooth with a vertex at each contact point (a node of the mesh: the load's own)
+    tip = int(np.argmax(o[:, 1]))
+    points = sorted((p for p, _ in contacts), key=lambda p: -p[1])  # the right flank descends
+    at = [tip + int(np.searchsorted(-o[tip:, 1], -p[1])) for p in points]
+    loaded_outline = np.insert(o, at, points, axis=0) if points else o
+    loaded_outline = loaded_outline[np.r_[True, np.hypot(*np.diff(loaded_outline, axis=0).T) > 1e-9 * design.module]]
+    teeth = [o[:-1] + [k * width, 0.0] for k in range(-sides, 0)] + [loaded_outline[:-1]]
+    teeth += [o[:-1] + [k * width, 0.0] for k in range(1, sides)] + [o + [sides * width, 0.0]]
+    row = np.vstack(teeth)
+    first = sides * (len(o) - 1)  # the loaded tooth's first vertex in the row
+    count = len(loaded_outline) - 1  # its segments
     pts = [tuple(p) for p in row] + [(row[-1, 0], bottom), (row[0, 0], bottom)]
     geo = [f"h = {_num(h)};"] + [f"Point({i + 1}) = {{{_num(x)}, {_num(y)}, 0, h}};" for i, (x, y) in enumerate(pts)]
     n = len(pts)
+    loaded = ", ".join(str(first + i + 1) for i in range(count))
     geo += [f"Line({i + 1}) = {{{i + 1}, {(i + 1) % n + 1}}};" for i in range(n)]
     geo += ["Curve Loop(1) = {" + ", ".join(str(i + 1) for i in range(n)) + "};", "Plane Surface(1) = {1};",
-            f"Physical Curve(1) = {{{n - 1}}};", "Physical Curve(2) = {" + ", ".join(
-                str(first + i + 1) for i in range(len(o) - 1)) + "};", "Physical Surface(3) = {1};"]
+            f"Physical Curve(1) = {{{n - 1}}};", f"Physical Curve(2) = {{{loaded}}};", "Physical Surface(3) = {1};",
+            f"Field[1] = Distance; Field[1].CurvesList = {{{loaded}}};",
+            f"Field[2] = Threshold; Field[2].InField = 1; Field[2].SizeMin = {_num(h)};",
+            f"Field[2].SizeMax = {_num(GRADE_FAR * h)}; Field[2].DistMin = {_num(GRADE_NEAR * design.module)};",
+            f"Field[2].DistMax = {_num(GRADE_REACH * design.module)};", "Background Field = 2;",
+            "Mesh.MeshSizeExtendFromBoundary = 0;", "Mesh.MeshSizeFromPoints = 0;", "Mesh.MeshSizeFromCurvature = 0;"]
+    axis = 0.5 * (o[:, 0].min() + o[:, 0].max())
+    force = 1.0
     with _folder(workdir) as wd:
         nodes, elements = _mesh(wd, "\n".join(geo))
         ids = np.array(list(nodes))
         xyz = np.array(list(nodes.values()))[:, :2]
-        edge = np.array(nodes_on(elements, 2))
-        exy = np.array([nodes[i][:2] for i in edge])
-        near = edge[np.hypot(*(exy - point).T) <= 0.1 * design.module]
-        axis = 0.5 * (o[:, 0].min() + o[:, 0].max())
-        probe = int(ids[np.argmin(np.hypot(xyz[:, 0] - axis, xyz[:, 1] - point[1]))])
+        cases, steps = [], []
+        for height, (point, normal) in zip(heights, contacts):
+            node = int(ids[np.argmin(np.hypot(*(xyz - point).T))])  # the contact point's own node
+            probe = int(ids[np.argmin(np.hypot(xyz[:, 0] - axis, xyz[:, 1] - point[1]))])
+            load_ = -force * normal  # pressed into the tooth
+            steps.append(f"*STEP\n*STATIC\n*CLOAD, OP=NEW\n{node}, 1, {_num(load_[0])}\n{node}, 2, {_num(load_[1])}\n"
+                         "*NODE PRINT, NSET=PROBE\nU\n*END STEP\n")
+            cases.append((height, normal, probe, float(np.hypot(*(xyz[ids == node][0] - point)))))
         write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3,
-                   {"HELD": nodes_on(elements, 1), "PROBE": [probe]})
-        force = 1.0
-        share = -force * normal / len(near)  # pressed into the tooth
-        loads = "".join(f"{i}, 1, {_num(share[0])}\n{i}, 2, {_num(share[1])}\n" for i in near)
+                   {"HELD": nodes_on(elements, 1), "PROBE": sorted({c[2] for c in cases})})
         deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
                 + f"*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n{_num(design.face_width)}\n"
-                "*BOUNDARY\nHELD, 1, 2\n*STEP\n*STATIC\n*CLOAD\n" + loads
-                + "*NODE PRINT, NSET=PROBE\nU\n*END STEP\n")
-        u = _solve(wd, deck)
-    deflection = -float(np.dot(u[probe][:2], normal)) / force
-    alpha = math.acos(min(1.0, abs(normal[0])))
-    formula = float(load.tooth_compliance(design, height, alpha, o, material=material, depth=design.rim))
-    return {"fem": deflection, "formula": formula, "height_mm": height, "alpha_deg": math.degrees(alpha),
-            "elements": len(elements), "loaded_nodes": int(len(near))}
+                "*BOUNDARY\nHELD, 1, 2\n" + "".join(steps))
+        blocks = _solve_steps(wd, deck)
+    out = []
+    for (height, normal, probe, miss), u in zip(cases, blocks):
+        alpha = math.acos(min(1.0, abs(normal[0])))
+        formula = float(load.tooth_compliance(design, height, alpha, o, material=material, depth=design.rim))
+        out.append({"fem": -float(np.dot(u[probe][:2], normal)) / force, "formula": formula, "height_mm": float(height),
+                    "alpha_deg": math.degrees(alpha), "elements": len(elements), "load_node_off_mm": miss,
+                    "teeth": 2 * sides + 1})
+    return out
 
 
 def _folder(workdir):

@@ -24,26 +24,23 @@ The flexspline's own torsion between the teeth and the diaphragm (a cup or hat) 
 T L / (G J), J = 2 pi r_m^3 t (thin-walled tube: Roark, Formulas for Stress and
 Strain, table 10.1), to the output twist.
 
-Compliance of a pair (:func:`pair_compliance`), both teeth as cantilevers of width b
-(the face width) loaded at the contact height y above their roots, thickness s at
-mid-height (s = pi m / 2 for both, the tooth thickness on the pitch line), the force
-along the normal at angle alpha to the tooth's tangential direction (Timoshenko beam:
-bending y^3 / (3 E I), I = b s^3 / 12, and shear 1.2 y / (G b s)), on a foundation
-that turns the root section (thickness s_f measured on the outline) like a rigid
-punch on a half-plane, 16 y^2 / (pi E b s_f^2) (for the flexspline's tooth times the
-factor F(s / s_f) of its rim s as an elastic layer held below, :func:`layer_factor`),
-all projected twice by cos alpha;
-plus the contact flattening of a line contact, 4 (1 - nu^2) / (pi E b) (the
-Weber-Banaschek approach without its logarithm; Johnson, Contact Mechanics, ch. 5).
-The tooth's share is checked against a CalculiX model of the tooth between its
-neighbours on its rim (:mod:`freecad_harmonic.cad.fem_checks`).
+Compliance of a pair (:func:`pair_compliance`): both teeth (:func:`tooth_compliance`,
+a weighted sum of five terms, :func:`tooth_terms`: the bending and shear of the tooth
+over its outline's own widths, the turn and slide of its root section on its rim as an
+elastic layer, and the radial share's compression; the weights TOOTH_FIT fitted to the
+project's CalculiX tooth model, :mod:`freecad_harmonic.cad.fem_checks`, and checked on
+designs kept out of the fit) plus the contact flattening of a line contact,
+4 (1 - nu^2) / (pi E b) (the Weber-Banaschek approach without its logarithm; Johnson,
+Contact Mechanics, ch. 5).
 """
 import functools
 from collections import namedtuple
 
 import numpy as np
 from scipy.spatial import cKDTree
+from scipy.special import j0
 
+from . import rims
 from .clearance import flanks, placed
 from .errors import DesignError
 from .kinematics import wave_generator
@@ -225,50 +222,131 @@ def layer_factor(depth, root, nu=STEEL[1]):
     return float((_trapezoid(g * k, u) + tail * k[-1]) / (_trapezoid(g, u) + tail))
 
 
-def tooth_compliance(design, height, alpha, outline, width=None, material=STEEL, depth=None):
-    """One tooth's compliance along the contact normal (mm/N) loaded at ``height`` above
-    its root with the normal at ``alpha`` to the tangential direction: a Timoshenko
-    cantilever whose thickness s(eta) is the outline's width at each height eta
-    (bending int_0^y (y - eta)^2 / (E b s^3 / 12) d eta, shear int_0^y 1.2 / (G b s)
-    d eta; the width taken at most one pitch), on an elastic foundation: the root
-    section of thickness s_f (:func:`root_thickness`) turned by the root moment
-    F cos(alpha) y like a rigid punch on a half-plane (plane stress: theta = 16 M /
-    (pi E b s_f^2); Johnson, Contact Mechanics, 5.2; the form of Weber's foundation
-    term), times :func:`layer_factor` when the foundation is a layer of ``depth`` mm
-    held below (the flexspline's rim on the wave generator; None: a half-plane); all
-    projected twice by cos alpha."""
+def _slide_kernel(t, kappa):
+    """K_t(t), t = k h: the tangential surface compliance of an elastic layer of depth h
+    bonded to a rigid base, for a tangential surface traction of wave number k, against
+    the half-plane's (plane elasticity by Fourier transform, as :func:`_layer_kernel`):
+
+        K_t = (2 kappa sinh 2t + 4 t) / (2 kappa cosh 2t + 1 + kappa^2 + 4 t^2);
+
+    K_t -> 1 for t -> inf and K_t -> 4 t / (kappa + 1) for t -> 0 (the thin layer's
+    shear, u = tau h / G)."""
+    sech = 2 * np.exp(-2 * t) / (1 + np.exp(-4 * t))
+    return (2 * kappa * np.tanh(2 * t) + 4 * t * sech) / (2 * kappa + (1 + kappa ** 2 + 4 * t ** 2) * sech)
+
+
+@functools.lru_cache(maxsize=256)
+def slide_factor(depth, root, nu=STEEL[1]):
+    """S (1): the tangential give of the root section (width ``root`` s_f mm, half-width
+    a) as a rigid punch sliding on an elastic layer of ``depth`` h mm held below, the
+    root's shear Q spread as the rigid punch's traction q(x) ~ 1 / sqrt(a^2 - x^2)
+    (Johnson, Contact Mechanics, 2.8; its transform ~ J0(k a)), by the work of Q through
+    the give u = 2 S Q / (pi E b):
+
+        S = int_0^inf J0(u)^2 K_t(u h / a) / u du
+
+    on a logarithmic grid (d u / u = d ln u: the kernel's step near u = a / h is resolved
+    however deep the layer), from u_0 = SLIDE_FROM x min(1, a / h) (below it the
+    integrand is 4 h / (a (kappa + 1)) and adds that times u_0) up to LAYER_U (beyond it,
+    where J0^2 ~ 1 / (pi u) on average, the tail adds K_t(U h / a) / (pi U)). Finite for
+    every finite h; a half-plane (h -> inf) has no finite give in plane strain or
+    stress (S grows as ln(h / a)), so ``depth`` must be finite."""
+    kappa = (3 - nu) / (1 + nu)
+    ratio = 2 * depth / root  # h / a
+    u0 = SLIDE_FROM * min(1.0, 1.0 / ratio)
+    log_u = np.linspace(np.log(u0), np.log(LAYER_U), LAYER_POINTS)
+    u = np.exp(log_u)
+    k = _slide_kernel(u * ratio, kappa)
+    return float(_trapezoid(j0(u) ** 2 * k, log_u) + 4 * ratio / (kappa + 1) * u0 + k[-1] / (np.pi * LAYER_U))
+
+
+#: the root slide's integral starts at SLIDE_FROM x min(1, a / h) (see slide_factor)
+SLIDE_FROM = 1e-4
+
+
+#: the tooth formula's terms (:func:`tooth_terms`) and the weight of each in the
+#: compliance (:func:`tooth_compliance`), fitted to the project's CalculiX tooth model
+#: (:func:`freecad_harmonic.cad.fem_checks.tooth_checks`) over the designs and contact
+#: heights of docs/load.md, the way Sainsot, Velex and Duverger (2004) fitted the gear
+#: body's term; the fit, its designs and the designs it was checked on are in docs/load.md
+TOOTH_TERMS = ("bending", "shear", "root turn", "root slide", "compression")
+TOOTH_FIT = (0.837, 0.524, 1.380, 1.007, 1.421)
+
+
+def tooth_terms(design, height, alpha, outline, width=None, material=STEEL, depth=None):
+    """The four terms of one tooth's compliance along the contact normal (mm/N, last
+    axis: :data:`TOOTH_TERMS`), for the normal force F at ``alpha`` to the tooth's
+    tangential direction pressing on its flank at ``height`` y above its root, x_c off
+    the tooth's axis (half the outline's width there). The root moment at height eta,
+    M = F (cos alpha (y - eta) - sin alpha x_c) (the radial share pushes towards the root
+    and turns the other way), and the shear Q = F cos alpha, on the outline's width s(eta)
+    (at most two pitches) and face width b:
+
+    - bending: int_0^y (cos alpha (y - eta) - sin alpha x_c)^2 / (E b s^3 / 12) d eta;
+    - shear: cos^2 alpha int_0^y 1.2 / (G b s) d eta (Timoshenko);
+    - root turn: the root section s_f (:func:`root_thickness`) turned by the root moment
+      like a rigid punch on a half-plane, 16 (cos alpha y - sin alpha x_c)^2 /
+      (pi E b s_f^2) (plane stress; Johnson, Contact Mechanics, 5.2; Weber's foundation
+      term), times :func:`layer_factor` on a rim of ``depth`` h held below (None: the
+      half-plane);
+    - root slide: the root section slid by Q on that layer, cos^2 alpha 2 S / (pi E b)
+      (:func:`slide_factor`; for ``depth`` None, a layer of SLIDE_DEPTH x s_f);
+    - compression: the radial share's squeeze of the tooth, sin^2 alpha int_0^y
+      1 / (E b s) d eta."""
     e, nu = material
     g = e / (2 * (1 + nu))
     b = width or design.face_width
     o = np.asarray(outline, dtype=float)
     y = np.atleast_1d(np.maximum(height, 0.05 * design.module)).astype(float)
+    alpha = np.broadcast_to(alpha, y.shape)
+    ca, sa = np.cos(alpha)[:, None], np.sin(alpha)[:, None]
+    x_c = 0.5 * widths(o, y)[:, None]
     u = np.linspace(0.0, 1.0, BEAM_POINTS)
     eta = y[:, None] * u[None, :]
     s = np.minimum(widths(o, eta.ravel()).reshape(eta.shape), np.pi * design.module * 2)
     s = np.maximum(s, 1e-3 * design.module)
-    bend = _trapezoid((y[:, None] - eta) ** 2 / (e * b * s ** 3 / 12), eta, axis=1)
-    shear = _trapezoid(1.2 / (g * b * s), eta, axis=1)
+    moment = ca * (y[:, None] - eta) - sa * x_c
+    bend = _trapezoid(moment ** 2 / (e * b * s ** 3 / 12), eta, axis=1)
+    shear = ca[:, 0] ** 2 * _trapezoid(1.2 / (g * b * s), eta, axis=1)
     s_f = root_thickness(o)
-    foundation = 16 * y ** 2 / (np.pi * e * b * s_f ** 2) * layer_factor(depth, s_f, nu)
-    out = np.cos(alpha) ** 2 * (bend + shear + foundation)
-    return out if np.ndim(height) else float(out[0])
+    turn = 16 * (ca[:, 0] * y - sa[:, 0] * x_c[:, 0]) ** 2 / (np.pi * e * b * s_f ** 2) * layer_factor(depth, s_f, nu)
+    layer = SLIDE_DEPTH * s_f if depth is None or not np.isfinite(depth) else depth
+    slide = ca[:, 0] ** 2 * 2 * slide_factor(float(layer), float(s_f), nu) / (np.pi * e * b)
+    squeeze = sa[:, 0] ** 2 * _trapezoid(1.0 / (e * b * s), eta, axis=1)
+    out = np.stack([bend, shear, turn, slide, squeeze], axis=-1)
+    return out if np.ndim(height) else out[0]
 
 
-def pair_compliance(design, pairs, width=None, material=STEEL, outline=None, depth=None):
+#: the depth (x s_f) of the layer under a tooth said to stand on a half-plane (the
+#: circular spline's thick rim), for its root slide
+SLIDE_DEPTH = 10.0
+
+
+def tooth_compliance(design, height, alpha, outline, width=None, material=STEEL, depth=None):
+    """One tooth's compliance along the contact normal (mm/N), loaded at ``height`` above
+    its root with the normal at ``alpha`` to the tangential direction: the weighted sum
+    TOOTH_FIT . :func:`tooth_terms` (bending, shear, the root's turn and slide on its rim
+    as a layer of ``depth`` mm held below)."""
+    return tooth_terms(design, height, alpha, outline, width, material, depth) @ np.asarray(TOOTH_FIT)
+
+
+def pair_compliance(design, pairs, width=None, material=STEEL, outline=None, depth=None, outer_diameter=0.0):
     """Compliance of each pair along its normal (mm/N), see the module docstring: both
     teeth (:func:`tooth_compliance`; the flexspline's on its rim s as a layer, the
-    circular spline's on its thick rim as a half-plane, loaded at 1.8 m minus
-    the flexspline's contact height from its root, taken with the flexspline tooth's
-    widths) and the line contact."""
+    circular spline's on its rim out to the outer diameter as built as a layer of depth
+    D_o / 2 - r_G (:func:`.rims.outer_diameter` of ``outer_diameter``, mm), loaded at 1.8 m minus the flexspline's
+    contact height from its root, taken with the flexspline tooth's widths) and the line
+    contact."""
     e, nu = material
     b = width or design.face_width
     outline = design.outline() if outline is None else outline
     depth = design.rim if depth is None else depth
+    cs_depth = rims.outer_diameter(design, outer_diameter) / 2 - design.r_g
     y_fs = np.maximum(pairs.height, 0.05 * design.module)
     tooth_height = 1.8 * design.module
     y_cs = np.maximum(tooth_height - y_fs, 0.05 * design.module)  # the circular spline's tooth, from its root
     teeth = (tooth_compliance(design, y_fs, pairs.alpha, outline, b, material, depth=depth)
-             + tooth_compliance(design, y_cs, pairs.alpha, outline, b, material))
+             + tooth_compliance(design, y_cs, pairs.alpha, outline, b, material, depth=cs_depth))
     contact = 4 * (1 - nu ** 2) / (np.pi * e * b)
     return teeth + contact
 
@@ -312,7 +390,8 @@ def solve(pairs, compliance, torque):
     return float(theta), forces
 
 
-def mesh_pairs(design, outline, curves, progress=0.0, flank="right", sections=None, material=STEEL):
+def mesh_pairs(design, outline, curves, progress=0.0, flank="right", sections=None, material=STEEL,
+               outer_diameter=0.0):
     """(pairs, compliance) of the whole face width: for one section (``sections``
     None) the design's pairs over its face width; for several, every section's pairs
     (:func:`pairs_at` on its own design and outline) with the compliance of its share
@@ -323,12 +402,12 @@ def mesh_pairs(design, outline, curves, progress=0.0, flank="right", sections=No
         pairs = pairs_at(design, outline, curves, progress, flank)
         b = design.face_width
         pairs = pairs._replace(width=np.full(len(pairs.phi), b), section=np.zeros(len(pairs.phi), dtype=int))
-        return pairs, pair_compliance(design, pairs, b, material)
+        return pairs, pair_compliance(design, pairs, b, material, outer_diameter=outer_diameter)
     blocks, comps = [], []
     for index, sec in enumerate(sections):
         p = pairs_at(sec.design, sec.outline, curves, progress, flank)
         blocks.append(p._replace(width=np.full(len(p.phi), sec.width), section=np.full(len(p.phi), index)))
-        comps.append(pair_compliance(sec.design, p, sec.width, material, sec.outline, depth=design.rim))
+        comps.append(pair_compliance(sec.design, p, sec.width, material, sec.outline, design.rim, outer_diameter))
     pairs = Pairs(*[np.concatenate(field) for field in zip(*blocks)])
     return pairs, np.concatenate(comps)
 
@@ -342,12 +421,14 @@ def per_tooth(pairs, values):
     return values.reshape(int(pairs.section.max()) + 1, -1).sum(axis=0)
 
 
-def torque_curve(design, outline, curves, torques, progress=0.0, sections=None, material=STEEL):
+def torque_curve(design, outline, curves, torques, progress=0.0, sections=None, material=STEEL, outer_diameter=0.0):
     """A :class:`Load` per torque (N mm) at one wave-generator progress (``sections``:
     the face width's :class:`Section` list, see :func:`mesh_pairs`; ``material``: (E in
-    MPa, nu) of both splines)."""
+    MPa, nu) of both splines; ``outer_diameter``: the circular spline's, mm, 0 for the
+    default)."""
     sides = {"right" if t >= 0 else "left" for t in torques}
-    meshes = {side: mesh_pairs(design, outline, curves, progress, side, sections, material) for side in sides}
+    meshes = {side: mesh_pairs(design, outline, curves, progress, side, sections, material, outer_diameter)
+              for side in sides}
     tube = tube_compliance(design, material)
     out = []
     for t in torques:
@@ -380,22 +461,24 @@ def stiffness(torques, twists, t1, t2):
 LOST_MOTION_SHARE = 0.04
 
 
-def lost_motion(design, outline, curves, torque, progress=0.0, sections=None, material=STEEL):
+def lost_motion(design, outline, curves, torque, progress=0.0, sections=None, material=STEEL, outer_diameter=0.0):
     """The lost motion (rad) at +-``torque`` (N mm): twist(+T) - twist(-T), each flank
     loaded from its own gaps (the mesh's clearance on both flanks plus the
     deflections; no friction, so no hysteresis)."""
-    up, down = torque_curve(design, outline, curves, [abs(torque), -abs(torque)], progress, sections, material)
+    up, down = torque_curve(design, outline, curves, [abs(torque), -abs(torque)], progress, sections, material,
+                            outer_diameter)
     return up.twist - down.twist
 
 
-def transmission_error(design, outline, curves, torque, count=61, sections=None, material=STEEL):
+def transmission_error(design, outline, curves, torque, count=61, sections=None, material=STEEL,
+                       outer_diameter=0.0):
     """The flexspline's twist (rad) at constant torque while the wave generator turns
     one mesh period: progress s = 0 .. 2 pi / Z_F (rad), after which every tooth stands
     where its neighbour stood (the ideal mesh repeats it Z_F times per turn of the
     wave generator); returns (progress, twist). Its peak to peak is the loaded
     transmission error of the mesh (the unloaded conjugate mesh has none)."""
     progress = np.linspace(0.0, 2 * np.pi / design.z_flex, count)
-    twist = np.array([torque_curve(design, outline, curves, [torque], s, sections, material)[0].twist
+    twist = np.array([torque_curve(design, outline, curves, [torque], s, sections, material, outer_diameter)[0].twist
                       for s in progress])
     return progress, twist
 

@@ -88,7 +88,7 @@ class Mesh:
         self.settings = settings or StressSettings()
         self.material = (self.settings.youngs_modulus, self.settings.poisson_ratio)
         self.pairs, self.compliance = load.mesh_pairs(design, outline, curves, progress, "right", sections,
-                                                      self.material)
+                                                      self.material, outer_diameter)
         self.tube = load.tube_compliance(design, self.material)
         self.depth = meshing_depth
         self.c_r = rims.radial_compliance(design, r_root, outer_diameter, self.material[0])

@@ -47,17 +47,17 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
     progress = flexspline.progress(d, psi_deg)
     mesh = ratings.mesh_of(result, progress, settings, outer_diameter)
     material = mesh.material  # the stress settings' E and nu (steel unless the design file says)
-    curve = load.torque_curve(d, result.outline, curves, torques, progress, sections, material)
+    curve = load.torque_curve(d, result.outline, curves, torques, progress, sections, material, outer_diameter)
     stiff = load.stiffness([c.torque for c in curve], [c.twist for c in curve], t1, t2)
     turn, twist = load.transmission_error(d, result.outline, curves, te_torque, sections=sections,
-                                          material=material)
+                                          material=material, outer_diameter=outer_diameter)
     buckling = load.buckling_torque(d, material)
     rating = mesh.rating()
     rated = rating["rated_torque"]
     pressure = [float(ratings.contact_pressure(d, c.pairs, c.forces, material).max()) for c in curve]
     radial = [ratings.radial_load(c.pairs, c.forces) for c in curve]
     lost = (load.lost_motion(d, result.outline, curves, load.LOST_MOTION_SHARE * rated, progress, sections,
-                             material) if rated else None)
+                             material, outer_diameter) if rated else None)
     last = curve[-1]
     report = {
         "design": design.to_dict(), "derived": d.derived(), "model": MODEL, "psi_deg": psi_deg,

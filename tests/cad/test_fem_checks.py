@@ -1,13 +1,19 @@
 """The closed-form compliances of the load analysis against the project's own
 CalculiX models (cad.fem_checks: Gmsh and CalculiX decks, no FreeCAD document): the
 circular spline's rim (Roark's thin ring) within 10 %, a cup's tube in torsion within
-1 %, the flexspline tooth within the 30 % the README states; the meshes' own sanity
-(a ring twice as thick is about eight times stiffer in the FEM too)."""
+1 %, the flexspline tooth within 10 % over the working flank of designs drawn over the
+documented range (none of them among the designs its weights were fitted on); the
+models' own sanity (a ring twice as thick is about eight times stiffer in the FEM too,
+the tooth model converged in its mesh and its row)."""
 import shutil
 
+import numpy as np
 import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
 from freecad_harmonic.core import Design, run_design
+from freecad_harmonic.core.errors import DesignError
 from freecad_harmonic.cad import fem_checks
 
 pytestmark = pytest.mark.skipif(not (shutil.which("gmsh") and shutil.which("ccx")), reason="needs gmsh and ccx")
@@ -33,17 +39,64 @@ def test_cup_tube_in_torsion():
         fem_checks.tube_check(Design())
 
 
-@pytest.mark.parametrize("share", [0.4, 0.6])
-def test_tooth_on_its_rim(default, share):
+#: the working flank the tooth formula is stated for (shares of the tooth height; the
+#: loaded pairs of the built-in forms touch at 0.5 to 0.97 of it)
+FLANK = (0.3, 0.95)
+
+
+@settings(max_examples=4, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(seed=st.integers(0, 2 ** 32 - 1))
+def test_the_tooth_formula_is_within_ten_percent_of_calculix(seed):
+    """core.load.tooth_compliance against the CalculiX tooth model on designs drawn
+    uniformly over the built-in forms, modules 0.2 to 1, Z_F 80 to 320 and rims of 0.6
+    to 5 modules, at three contact heights of the working flank: within 10 %. (The
+    seed, not the design, is what hypothesis draws: its first examples of a float range
+    are its ends, and a few examples must spread over the whole range.)"""
+    rng = np.random.default_rng(seed)
+    form = str(rng.choice(["double_arc", "involute", "s_tooth", "tri_arc"]))
+    module, z_flex = float(rng.uniform(0.2, 1.0)), int(rng.integers(40, 161)) * 2
+    try:
+        r = run_design(Design(module=module, z_flex=z_flex, z_circular=z_flex + 2,
+                              rim_thickness=float(rng.uniform(0.6, 5.0)) * module, tooth={"form": form}))
+    except DesignError:
+        assume(False)
+    o = r.outline
+    height = np.ptp(o[:, 1])
+    for c in fem_checks.tooth_checks(r.design, o, list(rng.uniform(*FLANK, 3) * height)):
+        assert c["formula"] / c["fem"] == pytest.approx(1.0, abs=0.10), (form, r.design.rim, c["height_mm"])
+
+
+def test_the_tooth_model_is_converged(default, monkeypatch):
+    """The CalculiX tooth model itself: a mesh twice as fine and a row of more teeth each
+    change its figure by a few per cent at most (so the 10 % above is the formula's)."""
     o = default.outline
-    c = fem_checks.tooth_check(default.design, o, share * (o[:, 1].max() - o[:, 1].min()))
-    assert c["loaded_nodes"] >= 3
-    assert c["formula"] / c["fem"] == pytest.approx(1.0, abs=0.30)
+    heights = [s * np.ptp(o[:, 1]) for s in (0.5, 0.9)]
+    base = [c["fem"] for c in fem_checks.tooth_checks(default.design, o, heights)]
+    monkeypatch.setattr(fem_checks, "MESH_PER_MODULE", 2 * fem_checks.MESH_PER_MODULE)
+    fine = [c["fem"] for c in fem_checks.tooth_checks(default.design, o, heights)]
+    monkeypatch.undo()
+    monkeypatch.setattr(fem_checks, "TOOTH_SIDES", 2 * fem_checks.TOOTH_SIDES)
+    wide = fem_checks.tooth_checks(default.design, o, heights)
+    assert wide[0]["teeth"] == 2 * fem_checks.TOOTH_SIDES + 1
+    for b, f, w in zip(base, fine, wide):
+        assert f / b == pytest.approx(1.0, abs=0.03) and w["fem"] / b == pytest.approx(1.0, abs=0.03)
+
+
+def test_a_thick_rim_gets_a_longer_row():
+    """A rim of 5 m reaches TOOTH_RIM_REACH rims beyond the loaded tooth: more teeth than
+    the default's, and the load lands on a node at the contact point."""
+    d = run_design(Design(rim_thickness=1.0))
+    c = fem_checks.tooth_check(d.design, d.outline)
+    pitch = np.ptp(d.outline[:, 0])
+    assert (c["teeth"] - 1) / 2 * pitch >= fem_checks.TOOTH_RIM_REACH * 1.0 > (c["teeth"] - 3) / 2 * pitch
+    assert c["load_node_off_mm"] < 1e-9
 
 
 def test_the_load_command_runs_the_checks(tmp_path):
     """`load --fem-check` on the default cup: every check in report.json, each within the
-    bound the README states for it (rim and tube within 10 %, tooth within 30 %)."""
+    bound docs/load.md states for it (rim, tube and tooth within 10 %, the tooth also at
+    every height over the loaded flank)."""
     import json
     import os
     import subprocess
@@ -55,9 +108,12 @@ def test_the_load_command_runs_the_checks(tmp_path):
                            "--out", str(out)], cwd=root, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     checks = json.loads((out / "report.json").read_text())["fem_checks"]
-    assert set(checks) == {"rim", "tube", "tooth"}
-    for name, bound in (("rim", 0.10), ("tube", 0.10), ("tooth", 0.30)):
-        assert checks[name]["formula"] / checks[name]["fem"] == pytest.approx(1.0, abs=bound), name
+    assert set(checks) == {"rim", "tube", "tooth", "tooth_flank"}
+    for name in ("rim", "tube", "tooth"):
+        assert checks[name]["formula"] / checks[name]["fem"] == pytest.approx(1.0, abs=0.10), name
+    flank = checks["tooth_flank"]
+    assert len(flank["fem"]) == 5 and np.allclose(flank["formula_over_fem"], 1.0, atol=0.10)
+    assert np.allclose(np.array(flank["formula"]) / flank["fem"], flank["formula_over_fem"], rtol=1e-12)
 
 
 def test_fem_results_are_cached_per_model(default, monkeypatch, tmp_path):

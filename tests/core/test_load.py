@@ -136,17 +136,45 @@ def test_the_rim_as_a_layer_tends_to_its_two_limits():
 
 
 def test_a_thinner_rim_makes_the_flexspline_tooth_stiffer():
-    """The flexspline's tooth compliance with its rim as the foundation's depth: below the
-    half-plane's, and by no more than the whole foundation term."""
+    """The flexspline's tooth compliance with its rim as the layer under its root: a
+    thinner rim turns and slides the root less; the beam's own terms (bending, shear,
+    compression) do not depend on the rim, and the rim's two terms do not exceed their
+    values on a deep layer."""
     d = Design()
     o = d.outline()
     y, alpha = 0.5 * (o[:, 1].max() - o[:, 1].min()), 0.3
-    half = load.tooth_compliance(d, y, alpha, o)
-    thin = load.tooth_compliance(d, y, alpha, o, depth=0.1 * d.module)
-    rimmed = load.tooth_compliance(d, y, alpha, o, depth=d.rim)
-    s_f = load.root_thickness(o)
-    foundation = np.cos(alpha) ** 2 * 16 * y ** 2 / (np.pi * load.STEEL[0] * d.face_width * s_f ** 2)
-    assert half - foundation < thin < rimmed < half
+    deep, rimmed, thin = (load.tooth_terms(d, y, alpha, o, depth=h) for h in (None, d.rim, 0.1 * d.module))
+    beam = [0, 1, 4]  # bending, shear, compression
+    assert np.allclose(deep[beam], thin[beam], rtol=1e-12) and np.allclose(rimmed[beam], thin[beam], rtol=1e-12)
+    for term in (2, 3):  # the root's turn and slide
+        assert 0 < thin[term] < rimmed[term] < deep[term]
+    weights = np.asarray(load.TOOTH_FIT)
+    assert load.tooth_compliance(d, y, alpha, o, depth=d.rim) == pytest.approx(rimmed @ weights, rel=1e-12)
+
+
+def test_the_root_slide_grows_as_the_log_of_a_deep_layer():
+    """load.slide_factor S(h / a) against scipy's quad of the same integral (not the
+    module's trapezoid), and its deep-layer limit derived by hand: for h >> a the
+    kernel is 1 above u ~ a / h and vanishes below it, while J0(u)^2 ~ 1 there, so
+    S(2 h) - S(h) -> int du / u over one octave = ln 2. S grows with h at every depth."""
+    from scipy.integrate import quad
+    from scipy.special import j0
+
+    nu = load.STEEL[1]
+    kappa = (3 - nu) / (1 + nu)
+
+    def by_quad(h, a):
+        f = lambda u: j0(u) ** 2 * load._slide_kernel(u * h / a, kappa) / u  # noqa: E731
+        edges = np.r_[0.0, np.geomspace(1e-3, 2000.0, 400)]
+        return sum(quad(f, lo, hi, limit=200)[0] for lo, hi in zip(edges[:-1], edges[1:])) + 1 / (np.pi * 2000.0)
+
+    for ratio in (0.3, 1.0, 4.0):
+        assert load.slide_factor(ratio * 1.0, 2.0) == pytest.approx(by_quad(ratio, 1.0), rel=2e-3)
+    for a in (0.1, 1.0):  # S depends on h / a only
+        step = load.slide_factor(200 * a, 2 * a) - load.slide_factor(100 * a, 2 * a)
+        assert step == pytest.approx(np.log(2.0), rel=0.01)
+    values = [load.slide_factor(r, 2.0) for r in np.linspace(0.05, 10.0, 40)]
+    assert np.all(np.diff(values) > 0) and values[0] > 0
 
 
 def test_a_section_split_in_two_equal_halves_changes_nothing(default_curve):
