@@ -39,6 +39,7 @@ def main():
           f"checked): {median_time(lambda: run_design(dd), 3):.2f} s")
     s_f = load.root_thickness(d.outline())
     print(f"layer factor of the rim (uncached): {median_ms(lambda: load.layer_factor.__wrapped__(d.rim, s_f), 7):.2f} ms")
+    print(f"slide factor of the rim (uncached): {median_ms(lambda: load.slide_factor.__wrapped__(d.rim, s_f), 7):.2f} ms")
     five = run_design(Design(body_type="cup", sections=5))
     sections = coning.load_sections(five)
     fc = coning.working_curves(five)
@@ -60,6 +61,11 @@ def main():
                          ("tube", lambda: fem_checks.tube_check(cup.design)),
                          ("tooth", lambda: fem_checks.tooth_check(cup.design, cup.outline))):
             print(f"FEM check {name}: {median_time(fn, 1):.1f} s, again from the cache {median_time(fn, 1):.2f} s")
+        os.environ[fem_checks.CACHE_ENV] = ""
+        height = np.ptp(cup.outline[:, 1])
+        flank = [s * height for s in (0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95)]
+        print(f"FEM tooth at 8 heights (one mesh, a CalculiX step each): "
+              f"{median_time(lambda: fem_checks.tooth_checks(cup.design, cup.outline, flank), 1):.1f} s")
 
 
 if __name__ == "__main__":

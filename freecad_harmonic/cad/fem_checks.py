@@ -293,8 +293,9 @@ GRADE_FAR = 4.0
 
 def _contact_point(o, height):
     """The point of the right flank at ``height`` above the root (interpolated on the
-    outline segment that crosses that level, the one nearest the tip if several do) and
-    the outward normal of that segment (unit)."""
+    outline segment that crosses that level, the one nearest the tip if several do), the
+    outward normal of that segment (unit), and where the point is: the segment's first
+    vertex k and the share t along it."""
     level = o[:, 1].min() + height
     tip = int(np.argmax(o[:, 1]))
     for k in range(tip, len(o) - 1):  # the right flank, from the tip down
@@ -302,7 +303,7 @@ def _contact_point(o, height):
         if min(y0, y1) <= level <= max(y0, y1) and y0 != y1:
             t = (level - y0) / (y1 - y0)
             tangent = o[k + 1] - o[k]
-            return o[k] + t * tangent, np.array([tangent[1], -tangent[0]]) / np.hypot(*tangent)
+            return o[k] + t * tangent, np.array([tangent[1], -tangent[0]]) / np.hypot(*tangent), k, t
     raise DesignError("height", f"{height:g} mm: allowed within the tooth, 0 to {np.ptp(o[:, 1]):.4g} mm above its root")
 
 
@@ -328,11 +329,10 @@ def tooth_checks(design, outline, heights, workdir=None, material=STEEL):
     width = o[-1, 0] - o[0, 0]
     sides = max(TOOTH_SIDES, math.ceil(TOOTH_RIM_REACH * design.rim / width))
     contacts = [_contact_point(o, height) for height in heights]
-    # the loaded tooth with a vertex at each contact point (a node of the mesh: the load's own)
-    tip = int(np.argmax(o[:, 1]))
-    points = sorted((p for p, _ in contacts), key=lambda p: -p[1])  # the right flank descends
-    at = [tip + int(np.searchsorted(-o[tip:, 1], -p[1])) for p in points]
-    loaded_outline = np.insert(o, at, points, axis=0) if points else o
+    # the loaded tooth with a vertex at each contact point (a node of the mesh: the load's own),
+    # each put after its segment's first vertex, in order along the segment
+    order = sorted(contacts, key=lambda c: (c[2], c[3]))
+    loaded_outline = np.insert(o, [c[2] + 1 for c in order], [c[0] for c in order], axis=0) if order else o
     loaded_outline = loaded_outline[np.r_[True, np.hypot(*np.diff(loaded_outline, axis=0).T) > 1e-9 * design.module]]
     teeth = [o[:-1] + [k * width, 0.0] for k in range(-sides, 0)] + [loaded_outline[:-1]]
     teeth += [o[:-1] + [k * width, 0.0] for k in range(1, sides)] + [o + [sides * width, 0.0]]
@@ -358,7 +358,7 @@ def tooth_checks(design, outline, heights, workdir=None, material=STEEL):
         ids = np.array(list(nodes))
         xyz = np.array(list(nodes.values()))[:, :2]
         cases, steps = [], []
-        for height, (point, normal) in zip(heights, contacts):
+        for height, (point, normal, _, _) in zip(heights, contacts):
             node = int(ids[np.argmin(np.hypot(*(xyz - point).T))])  # the contact point's own node
             probe = int(ids[np.argmin(np.hypot(xyz[:, 0] - axis, xyz[:, 1] - point[1]))])
             load_ = -force * normal  # pressed into the tooth

@@ -13,8 +13,9 @@ from ..core import coning, flexspline, load, ratings
 ARCSEC = 180 * 3600 / math.pi
 
 MODEL = ("pairs around the whole circumference, gaps and normals from the exact geometry; compliance of "
-         "both teeth (Timoshenko cantilevers over the outline's widths on a foundation: the flexspline's rim "
-         "as an elastic layer held below, the circular spline's as a half-plane) and of "
+         "both teeth (bending, shear and compression over the outline's widths, the root's turn and slide on "
+         "its rim as an elastic layer: the flexspline's rim held below, the circular spline's out to its outer "
+         "diameter; weighted as fitted to the project's CalculiX tooth model) and of "
          "the line contact, the tube's torsion for a cup or hat (checked against CalculiX with "
          "--fem-check); the wave generator, its bearing and the circular spline's rim rigid in torsion: "
          "the stiffness is that of the mesh alone")
