@@ -134,3 +134,27 @@ def test_fem_results_are_cached_per_model(default, monkeypatch, tmp_path):
     monkeypatch.setenv(fem_checks.CACHE_ENV, "")
     fem_checks.rim_check(default.design, root)
     assert len(ran) == 4  # no cache: both programs run
+
+
+def test_the_weight_fit_recovers_known_weights():
+    """tools/fit_tooth.py's minimax fit: FEM figures made from known weights (and the
+    same figures 5 % off at one point) give those weights back, and the largest error
+    it reports is the one its weights leave."""
+    import importlib.util
+    import os
+
+    path = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "tools",
+                        "fit_tooth.py")
+    spec = importlib.util.spec_from_file_location("fit_tooth", path)
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    rng = np.random.default_rng(7)
+    terms = rng.uniform(0.1, 1.0, (60, 5)) * 1e-6
+    known = np.array([0.8, 0.5, 1.4, 1.0, 1.4])
+    weights, worst = tool.minimax(terms, terms @ known)
+    assert np.allclose(weights, known, rtol=1e-6) and worst == pytest.approx(0.0, abs=1e-9)
+    off = terms @ known
+    off[3] *= 1.05
+    weights, worst = tool.minimax(terms, off)
+    assert 0 < worst < 0.05
+    assert np.max(np.abs(terms @ weights / off - 1)) == pytest.approx(worst, rel=1e-6)
