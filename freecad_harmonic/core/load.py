@@ -274,7 +274,7 @@ TOOTH_FIT = (0.837, 0.524, 1.380, 1.007, 1.421)
 
 
 def tooth_terms(design, height, alpha, outline, width=None, material=STEEL, depth=None):
-    """The four terms of one tooth's compliance along the contact normal (mm/N, last
+    """The five terms of one tooth's compliance along the contact normal (mm/N, last
     axis: :data:`TOOTH_TERMS`), for the normal force F at ``alpha`` to the tooth's
     tangential direction pressing on its flank at ``height`` y above its root, x_c off
     the tooth's axis (half the outline's width there). The root moment at height eta,
@@ -326,17 +326,17 @@ def tooth_compliance(design, height, alpha, outline, width=None, material=STEEL,
     """One tooth's compliance along the contact normal (mm/N), loaded at ``height`` above
     its root with the normal at ``alpha`` to the tangential direction: the weighted sum
     TOOTH_FIT . :func:`tooth_terms` (bending, shear, the root's turn and slide on its rim
-    as a layer of ``depth`` mm held below)."""
+    as a layer of ``depth`` mm held below, the radial share's compression)."""
     return tooth_terms(design, height, alpha, outline, width, material, depth) @ np.asarray(TOOTH_FIT)
 
 
 def pair_compliance(design, pairs, width=None, material=STEEL, outline=None, depth=None, outer_diameter=0.0):
     """Compliance of each pair along its normal (mm/N), see the module docstring: both
     teeth (:func:`tooth_compliance`; the flexspline's on its rim s as a layer, the
-    circular spline's on its rim out to the outer diameter as built as a layer of depth
-    D_o / 2 - r_G (:func:`.rims.outer_diameter` of ``outer_diameter``, mm), loaded at 1.8 m minus the flexspline's
-    contact height from its root, taken with the flexspline tooth's widths) and the line
-    contact."""
+    circular spline's on its rim out to the outer diameter as built, a layer of depth
+    D_o / 2 - r_G (:func:`.rims.outer_diameter` of ``outer_diameter`` mm, 0: the
+    default), loaded at 1.8 m minus the flexspline's contact height from its root, taken
+    with the flexspline tooth's widths) and the line contact."""
     e, nu = material
     b = width or design.face_width
     outline = design.outline() if outline is None else outline
