@@ -152,10 +152,6 @@ def _run_ccx(workdir, deck):
     return os.path.join(workdir, "model.dat")
 
 
-def _solve_steps(workdir, deck):
-    return read_steps(_run_ccx(workdir, deck))
-
-
 def _solve(workdir, deck):
     return read_displacements(_run_ccx(workdir, deck))
 
@@ -345,7 +341,7 @@ def tooth_checks(design, outline, heights, workdir=None, material=STEEL):
     loaded = ", ".join(str(first + i + 1) for i in range(count))
     geo += [f"Line({i + 1}) = {{{i + 1}, {(i + 1) % n + 1}}};" for i in range(n)]
     geo += ["Curve Loop(1) = {" + ", ".join(str(i + 1) for i in range(n)) + "};", "Plane Surface(1) = {1};",
-            f"Physical Curve(1) = {{{n - 1}}};", f"Physical Curve(2) = {{{loaded}}};", "Physical Surface(3) = {1};",
+            f"Physical Curve(1) = {{{n - 1}}};", "Physical Surface(3) = {1};",
             f"Field[1] = Distance; Field[1].CurvesList = {{{loaded}}};",
             f"Field[2] = Threshold; Field[2].InField = 1; Field[2].SizeMin = {_num(h)};",
             f"Field[2].SizeMax = {_num(GRADE_FAR * h)}; Field[2].DistMin = {_num(GRADE_NEAR * design.module)};",
@@ -359,26 +355,26 @@ def tooth_checks(design, outline, heights, workdir=None, material=STEEL):
         xyz = np.array(list(nodes.values()))[:, :2]
         cases, steps = [], []
         for height, (point, normal, _, _) in zip(heights, contacts):
-            node = int(ids[np.argmin(np.hypot(*(xyz - point).T))])  # the contact point's own node
+            off = np.hypot(*(xyz - point).T)
+            node = int(ids[np.argmin(off)])  # the contact point's own node
             probe = int(ids[np.argmin(np.hypot(xyz[:, 0] - axis, xyz[:, 1] - point[1]))])
             load_ = -force * normal  # pressed into the tooth
             steps.append(f"*STEP\n*STATIC\n*CLOAD, OP=NEW\n{node}, 1, {_num(load_[0])}\n{node}, 2, {_num(load_[1])}\n"
                          "*NODE PRINT, NSET=PROBE\nU\n*END STEP\n")
-            cases.append((height, normal, probe, float(np.hypot(*(xyz[ids == node][0] - point)))))
+            cases.append((height, normal, probe, float(off.min())))
         write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3,
                    {"HELD": nodes_on(elements, 1), "PROBE": sorted({c[2] for c in cases})})
         deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
                 + f"*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n{_num(design.face_width)}\n"
                 "*BOUNDARY\nHELD, 1, 2\n" + "".join(steps))
-        blocks = _solve_steps(wd, deck)
-    out = []
-    for (height, normal, probe, miss), u in zip(cases, blocks):
-        alpha = math.acos(min(1.0, abs(normal[0])))
-        formula = float(load.tooth_compliance(design, height, alpha, o, material=material, depth=design.rim))
-        out.append({"fem": -float(np.dot(u[probe][:2], normal)) / force, "formula": formula, "height_mm": float(height),
-                    "alpha_deg": math.degrees(alpha), "elements": len(elements), "load_node_off_mm": miss,
-                    "teeth": 2 * sides + 1})
-    return out
+        blocks = read_steps(_run_ccx(wd, deck))
+    alphas = np.arccos(np.minimum(1.0, [abs(c[1][0]) for c in cases]))
+    formulas = load.tooth_compliance(design, np.array(heights, dtype=float), alphas, o, material=material,
+                                     depth=design.rim)
+    return [{"fem": -float(np.dot(u[probe][:2], normal)) / force, "formula": float(formula),
+             "height_mm": float(height), "alpha_deg": math.degrees(alpha), "elements": len(elements),
+             "load_node_off_mm": miss, "teeth": 2 * sides + 1}
+            for (height, normal, probe, miss), u, alpha, formula in zip(cases, blocks, alphas, formulas)]
 
 
 def _folder(workdir):

@@ -235,6 +235,13 @@ def _slide_kernel(t, kappa):
     return (2 * kappa * np.tanh(2 * t) + 4 * t * sech) / (2 * kappa + (1 + kappa ** 2 + 4 * t ** 2) * sech)
 
 
+#: the root slide's integral starts at SLIDE_FROM x min(1, a / h) (see slide_factor)
+SLIDE_FROM = 1e-4
+#: the depth (x s_f) of the layer under a tooth said to stand on a half-plane, for its
+#: root slide (a half-plane has no finite slide)
+SLIDE_DEPTH = 10.0
+
+
 @functools.lru_cache(maxsize=256)
 def slide_factor(depth, root, nu=STEEL[1]):
     """S (1): the tangential give of the root section (width ``root`` s_f mm, half-width
@@ -258,10 +265,6 @@ def slide_factor(depth, root, nu=STEEL[1]):
     u = np.exp(log_u)
     k = _slide_kernel(u * ratio, kappa)
     return float(_trapezoid(j0(u) ** 2 * k, log_u) + 4 * ratio / (kappa + 1) * u0 + k[-1] / (np.pi * LAYER_U))
-
-
-#: the root slide's integral starts at SLIDE_FROM x min(1, a / h) (see slide_factor)
-SLIDE_FROM = 1e-4
 
 
 #: the tooth formula's terms (:func:`tooth_terms`) and the weight of each in the
@@ -315,11 +318,6 @@ def tooth_terms(design, height, alpha, outline, width=None, material=STEEL, dept
     squeeze = sa[:, 0] ** 2 * _trapezoid(1.0 / (e * b * s), eta, axis=1)
     out = np.stack([bend, shear, turn, slide, squeeze], axis=-1)
     return out if np.ndim(height) else out[0]
-
-
-#: the depth (x s_f) of the layer under a tooth said to stand on a half-plane (the
-#: circular spline's thick rim), for its root slide
-SLIDE_DEPTH = 10.0
 
 
 def tooth_compliance(design, height, alpha, outline, width=None, material=STEEL, depth=None):
