@@ -111,7 +111,8 @@ LOAD_OUTPUTS = [
     ("RatedTorque", "App::PropertyFloat", "rated torque (N m): the largest torque that keeps every limit"),
     ("RatedTorqueLimit", "App::PropertyString", "the limit that sets the rated torque"),
     ("RatchetingTorque", "App::PropertyFloat",
-     "ratcheting torque (N m, upper bound: the wave generator rigid radially)"),
+     "ratcheting torque (N m): the circular spline's rim and the wave generator's bearing give way by the "
+     "meshing depth"),
     ("TorsionalStiffness", "App::PropertyFloat", "mesh stiffness between 9 and 30 N m (N m/rad)"),
     ("LoadedPairs", "App::PropertyInteger", "tooth pairs carrying load at LoadTorque"),
     ("MaxToothForce", "App::PropertyFloat", "largest tooth-pair force at LoadTorque (N)"),

@@ -14,7 +14,7 @@ from dataclasses import field, make_dataclass
 
 import numpy as np
 
-from . import inputs, kinematics, neutral
+from . import bearing, inputs, kinematics, neutral
 from .errors import DesignError, DesignWarning  # noqa: F401  (DesignWarning is part of this API)
 from .params import Param, check_all
 from .teeth import DEFAULT_FORM, FORMS, SAMPLING, ToothContext, build_outline, custom
@@ -70,6 +70,11 @@ PARAMS = [
     Param("bearing_thickness", 0.0, "mm", "radial thickness t_b of the wave generator's flexible bearing (inner "
           "ring, balls, outer ring; 0: 0.05 d, d = m Z_F): with a cam it sets the cam, and it is the bearing of "
           "the wave-generator body", low=0.0, high=5000.0, group="Gear"),
+    Param("bearing_balls", 0, "1", "balls Z_b of the wave generator's flexible bearing (0: the most, even, at a "
+          "pitch of 1.5 D_w): their radial give is part of the ratcheting torque", kind=int, low=0, high=100000,
+          group="Gear"),
+    Param("ball_diameter", 0.0, "mm", "ball diameter D_w of the wave generator's flexible bearing (0: 0.6 t_b)",
+          low=0.0, high=5000.0, group="Gear"),
     Param("contact_angle", 30.0, "deg", "four_rollers: the rollers at +-contact_angle from the major axis; disc: "
           "half the arc over which the flexspline lies on each disc", low=5.0, high=40.0, group="Gear"),
     Param("neutral_layer", "body", "", "where the flexspline bends; body: the middle of the wall that bends, "
@@ -240,6 +245,8 @@ class Design(_Fields):
         object.__setattr__(self, "_outline", pitch + [0.0, layer.e])
         if self.wave_generator not in ("ellipse", "cosine"):
             kinematics.wave_generator(self)  # refuses a cam that does not fit or a curve that is not convex
+        if self.wave_generator in bearing.WITH_BEARING:
+            bearing.geometry(self)  # refuses balls that do not fit the bearing
 
     # ---- derived values -----------------------------------------------------------
     @property

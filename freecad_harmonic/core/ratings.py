@@ -11,13 +11,18 @@ profiles (:class:`.load.Pairs`); a conformal contact (relative radius beyond
 CONFORMAL m, the half-width then reaching the working depth) is taken at that radius,
 so that its figure is an upper bound.
 
-Ratcheting. The pair forces push the circular spline outward by their radial shares;
-at each major axis the resultant is W = 1/2 sum_k F_k (n_k . q_k / |q_k|) cos phi_k
-(both waves carry half). The circular spline's rim gives way by c_r W
-(:func:`.rims.radial_compliance`); the teeth skip when that lift reaches the meshing
-depth h_m: the ratcheting torque is the torque where c_r W(T) = h_m. The wave
-generator (cam and bearing) and the flexspline are taken as rigid radially, so the
-figure is an upper bound.
+Ratcheting. The pair forces push the circular spline outward and the flexspline inward
+by their radial shares; at each major axis the resultant is
+W = 1/2 sum_k F_k (n_k . q_k / |q_k|) cos phi_k (both waves carry half). The circular
+spline's rim gives way outward by c_r W (:func:`.rims.radial_compliance`), the wave
+generator's flexible bearing inward by u_b(W) (its balls' Hertz contacts under the ring
+of its outer ring and the flexspline's rim, :func:`.bearing.give`); the teeth skip when
+the two reach the meshing depth h_m:
+
+    c_r W* + u_b(W*) = h_m,   the ratcheting torque T_r: W(T_r) = W*
+
+The cam, the teeth's own radial give and the cam's preload of the balls are left out
+(:mod:`.bearing`); rollers and discs are taken as rigid.
 
 Fatigue at torque (closed form; the FEM of :mod:`.stress` is at zero torque). At the
 tooth root, y = e - h_r outside the neutral layer, the wave generator bends the rim
@@ -36,14 +41,16 @@ Rated torque: the largest torque that keeps every limit,
     buckling    T <= T_cr / SAFETY["buckling"]  (cup, hat; :func:`.load.buckling_torque`)
     fatigue     n(T) >= SAFETY["fatigue"]
     contact     p0(T) <= CONTACT_LIMIT
+    bearing     the balls' p0 <= bearing.STATIC_LIMIT / SAFETY["bearing"] (:func:`.bearing.pressure`)
 
 each found by bisection of the exact load solution; the limiting one is named.
 """
 import math
 
 import numpy as np
+from scipy.optimize import brentq
 
-from . import load, rims
+from . import bearing, load, rims
 from .coning import load_sections, working_curves
 from .errors import DesignError
 from .stress import StressSettings, curvature_change, goodman
@@ -54,7 +61,7 @@ CONFORMAL = 10.0
 #: steel of about 300 HB, quality MQ (1.313 HB + 373)
 CONTACT_LIMIT = 767.0
 #: safety factors of the rated torque's limits (design choices, stated in docs/load.md)
-SAFETY = {"ratcheting": 2.0, "buckling": 2.0, "fatigue": 1.0}
+SAFETY = {"ratcheting": 2.0, "buckling": 2.0, "fatigue": 1.0, "bearing": 1.0}
 #: the torques (N mm) of the stiffness that studies and the optimiser compare: K2 of
 #: the load command's default curve (15 % and 50 % of 60 N m)
 STIFFNESS_TORQUES = (9000.0, 30000.0)
@@ -92,6 +99,7 @@ class Mesh:
         self.tube = load.tube_compliance(design, self.material)
         self.depth = meshing_depth
         self.c_r = rims.radial_compliance(design, r_root, outer_diameter, self.material[0])
+        self.bearing = bearing.for_design(design, self.material[0])
         y = design.e - design.neutral.root_depth  # the tooth root outside the neutral layer
         bend = self.settings.youngs_modulus * y * curvature_change(design, np.array([0.0, np.pi / 2]))
         self.sigma_major, self.sigma_minor = float(bend[0]), float(bend[1])
@@ -102,9 +110,29 @@ class Mesh:
         theta, forces = load.solve(self.pairs, self.compliance, torque)
         return theta + torque * self.tube, forces
 
+    def radial(self, torque):
+        """W (N): the radial resultant at one major axis at ``torque`` (N mm)."""
+        return radial_load(self.pairs, self.solve(torque)[1])
+
+    def gives(self, load_n):
+        """(rim, bearing): the circular spline's and the bearing's radial give (mm) under
+        the radial load ``load_n`` W (N) at each major axis."""
+        return self.c_r * load_n, bearing.give(self.bearing, load_n)
+
     def lift(self, torque):
-        """The circular spline's radial give at the major axis (mm)."""
-        return self.c_r * radial_load(self.pairs, self.solve(torque)[1])
+        """The teeth's radial separation at the major axis (mm): the rim's and the
+        bearing's give at ``torque`` (N mm)."""
+        return sum(self.gives(self.radial(torque)))
+
+    def ratcheting_load(self):
+        """W* (N): the radial load at which the two gives reach the meshing depth."""
+        if not self.c_r < math.inf:
+            return 0.0
+        rigid = self.depth / self.c_r  # W* of a rigid bearing
+        short = lambda w: sum(self.gives(w)) - self.depth  # noqa: E731
+        if self.bearing is None or short(rigid) <= 0:
+            return rigid
+        return brentq(short, 0.0, rigid, xtol=1e-12 * rigid, rtol=RELATIVE / 10)
 
     def pressure(self, torque):
         """The largest Hertz pressure (MPa)."""
@@ -139,9 +167,11 @@ class Mesh:
         t1, t2 = torques or STIFFNESS_TORQUES
         return load.stiffness([t1, t2], [self.solve(t1)[0], self.solve(t2)[0]], t1, t2)["K2"]
 
-    def ratcheting_torque(self):
-        """T (N mm) where the rim's give reaches the meshing depth, or None."""
-        return _first(lambda t: self.lift(t) >= self.depth)
+    def ratcheting_torque(self, rigid_bearing=False):
+        """T_r (N mm) where the rim's and the bearing's gives reach the meshing depth
+        (``rigid_bearing``: the rim's alone), or None."""
+        limit = self.depth / self.c_r if rigid_bearing else self.ratcheting_load()
+        return _first(lambda t: self.radial(t) >= limit)
 
     def limits(self):
         """{limit: torque (N mm) or None}: the largest torque each limit allows."""
@@ -151,7 +181,19 @@ class Mesh:
                "fatigue": _first(lambda t: self.fatigue(t) < SAFETY["fatigue"])}
         if "contact" not in self.unchecked():
             out["contact"] = _first(lambda t: self.pressure(t) > CONTACT_LIMIT)
+        if self.bearing is not None:
+            out["bearing"] = self.bearing_torque()
         return out, ratchet
+
+    def bearing_torque(self):
+        """The largest torque (N mm) at which the bearing's balls keep their static limit."""
+        allowed = bearing.STATIC_LIMIT / SAFETY["bearing"]
+        hi = 1.0
+        while bearing.pressure(self.bearing, hi) <= allowed:
+            hi *= 4
+        limit = brentq(lambda w: bearing.pressure(self.bearing, w) - allowed, hi / 4 if hi > 1 else 0.0, hi,
+                       rtol=RELATIVE / 10)
+        return _first(lambda t: self.radial(t) >= limit)
 
     def unchecked(self):
         """{limit: why}: the limits this mesh cannot vouch for. CONTACT_LIMIT is a

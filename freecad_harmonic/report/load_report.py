@@ -8,7 +8,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from ..core import coning, flexspline, load, ratings
+from ..core import bearing, coning, flexspline, load, ratings
 
 ARCSEC = 180 * 3600 / math.pi
 
@@ -19,9 +19,11 @@ MODEL = ("pairs around the whole circumference, gaps and normals from the exact 
          "the line contact, the tube's torsion for a cup or hat (checked against CalculiX with "
          "--fem-check); the wave generator, its bearing and the circular spline's rim rigid in torsion: "
          "the stiffness is that of the mesh alone")
-RATING_MODEL = ("ratcheting: the circular spline's rim (thin ring, Roark table 9.2 case 1) gives way "
-                "by the radial resultant of the pair forces at each major axis until the lift reaches "
-                "the meshing depth, wave generator and flexspline rigid radially (an upper bound); "
+RATING_MODEL = ("ratcheting: the radial resultant of the pair forces at each major axis pushes the circular "
+                "spline's rim out (thin ring, Roark table 9.2 case 1) and the flexspline in on the wave "
+                "generator's flexible bearing (Hertz ball contacts under the ring of its outer ring and the "
+                "flexspline's rim) until the two gives reach the meshing depth (cam rigid; rollers and discs "
+                "rigid); "
                 "contact: Hertz line contact from the exact flank curvatures; fatigue: Goodman at the "
                 "tooth root with the wave generator's bending, the loaded tooth's root bending and "
                 "the wall's shear (closed form)")
@@ -57,6 +59,10 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
     rated = rating["rated_torque"]
     pressure = [float(ratings.contact_pressure(d, c.pairs, c.forces, material).max()) for c in curve]
     radial = [ratings.radial_load(c.pairs, c.forces) for c in curve]
+    ratchet_load = mesh.ratcheting_load()
+    rim_give, bearing_give = mesh.gives(ratchet_load)
+    rigid = mesh.ratcheting_torque(rigid_bearing=True) if mesh.bearing is not None else rating["ratcheting_torque"]
+    held = mesh.bearing
     lost = (load.lost_motion(d, result.outline, curves, load.LOST_MOTION_SHARE * rated, progress, sections,
                              material, outer_diameter) if rated else None)
     last = curve[-1]
@@ -77,6 +83,13 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
                    "limits_Nm": {k: _nm(v) for k, v in rating["limits"].items()},
                    "unchecked": rating["unchecked"],
                    "ratcheting_torque_Nm": _nm(rating["ratcheting_torque"] or None),
+                   "ratcheting": {"radial_load_N": ratchet_load, "rim_give_mm": rim_give,
+                                  "bearing_give_mm": bearing_give, "rigid_bearing_torque_Nm": _nm(rigid or None),
+                                  "bearing": None if held is None else {
+                                      "balls": held.balls, "ball_diameter_mm": held.ball_diameter,
+                                      "pitch_diameter_mm": 2 * held.pitch_radius, "ring_thickness_mm": held.ring,
+                                      "contact_mm_per_N2_3": held.contact,
+                                      "static_limit_MPa": bearing.STATIC_LIMIT}},
                    "lost_motion_arcmin": lost * ARCSEC / 60 if lost is not None else None,
                    "lost_motion_at_Nm": load.LOST_MOTION_SHARE * rated / 1e3 if rated else None,
                    "rim_radial_compliance_mm_per_N": mesh.c_r, "meshing_depth_mm": mesh.depth,
@@ -107,6 +120,14 @@ def summary(report, body_type):
                      + ", ".join(f"{k} {v:.4g} N m" for k, v in rating["limits_Nm"].items() if v is not None)
                      + (f"; ratcheting torque {rating['ratcheting_torque_Nm']:.4g} N m"
                         if rating["ratcheting_torque_Nm"] else ""))
+    ratchet = rating["ratcheting"]
+    if rating["ratcheting_torque_Nm"] and ratchet["bearing"]:
+        lines.append(f"ratcheting at a radial load of {ratchet['radial_load_N']:.4g} N a major axis: the circular "
+                     f"spline's rim gives {ratchet['rim_give_mm'] * 1e3:.3g} um, the wave generator's bearing "
+                     f"({ratchet['bearing']['balls']} balls of {ratchet['bearing']['ball_diameter_mm']:.3g} mm) "
+                     f"{ratchet['bearing_give_mm'] * 1e3:.3g} um, together the meshing depth "
+                     f"{rating['meshing_depth_mm'] * 1e3:.3g} um (with a rigid bearing: "
+                     f"{ratchet['rigid_bearing_torque_Nm']:.4g} N m)")
     for name, why in rating["unchecked"].items():
         lines.append(f"not checked: {name} ({why})")
     lines.append("Load: " + report["verdict"]["summary"])

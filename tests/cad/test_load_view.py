@@ -69,6 +69,7 @@ def test_load_properties_follow_a_face_width_edit_of_a_ring(drive, doc):
     fresh = run_design(drive.Proxy.result(drive).design.replace(face_width=width))
     mesh = ratings.mesh_of(fresh, outer_diameter=drive.OuterDiameter.Value)
     _, forces = mesh.solve(drive.LoadTorque * 1e3)
-    assert np.allclose(drive.ToothForces, forces, rtol=1e-9, atol=1e-12)
+    # the same solution to 1e-9 of the largest force (two solves of one system agree to that)
+    assert np.allclose(drive.ToothForces, forces, rtol=0.0, atol=1e-9 * forces.max())
     assert drive.TorsionalStiffness == pytest.approx(mesh.stiffness() / 1e3, rel=1e-9)
     assert drive.TorsionalStiffness > 1.3 * before  # twice the width: every compliance halves

@@ -1,0 +1,275 @@
+"""The wave generator's flexible bearing: its balls and their radial give under the
+tooth forces (the second compliance of the ratcheting torque, :mod:`.ratings`).
+
+Geometry (mm). The bearing of radial thickness t_b (``bearing_thickness``) lies
+between the cam and the flexspline's bore r_bore = r_m + bore_offset. Its balls:
+
+    D_w = ball_diameter, or BALL_SHARE t_b (thin-section practice)
+    r_pw = r_bore - t_b / 2                   pitch radius of the balls
+    Z_b = bearing_balls, or the largest even count at a pitch of BALL_PITCH D_w:
+          2 floor(pi r_pw / (BALL_PITCH D_w))
+    each ring (t_b - D_w) / 2 thick, grooves of radius f D_w, f = CONFORMITY
+
+(deep-groove practice: f = 0.52, a ball pitch of 1.3 to 1.6 D_w; Harris and
+Kotzalas, Rolling Bearing Analysis, 5th ed., 2007, ch. 2). The bearing is steel
+(a bought part) whatever the flexspline is made of.
+
+Ball contact (Hertz, exact; Johnson, Contact Mechanics, 1985, sect. 4.2). Two bodies
+whose relative principal curvatures are 2A <= 2B touch on an ellipse of semi-axes
+a >= b = a sqrt(1 - e^2), e from
+
+    B / A = (E(e) / (1 - e^2) - K(e)) / (K(e) - E(e))
+
+(K, E the complete elliptic integrals of modulus e), and under a load Q they approach
+by
+
+    a^3 = 3 Q (K - E) / (2 pi A E* e^2),   delta = A a^2 e^2 K / (K - E),
+    1 / E* = 2 (1 - nu^2) / E
+
+so delta = C Q^(2/3). A ball touches the inner ring (rolling curvature kappa_i, the
+raceway convex) and the outer ring (kappa_o, concave); both grooves 1 / (f D_w) across:
+
+    inner: 2 / D_w + kappa_i  and  2 / D_w - 1 / (f D_w)
+    outer: 2 / D_w - kappa_o  and  2 / D_w - 1 / (f D_w)
+
+and a ball's compression is (C_i + C_o) Q^(2/3). The raceways' curvatures are taken
+at the major axis, where the wave generator bends them to the neutral curve's
+1 / r_m + d_kappa(0) (:func:`.stress.curvature_change`), offset to each raceway.
+
+The ring on the balls. The outer ring and the flexspline's rim s over it are one
+thin ring of radius R = r_bore, the two layers bending apart (not bonded):
+
+    EI = b (E_f s^3 + E_b t_o^3) / 12,   EA = b (E_f s + E_b t_o)
+
+b the face width, t_o the outer ring's thickness. A radial point load P at angle
+alpha moves it radially, at phi, by (Fourier series of the thin ring; Timoshenko,
+Strength of Materials II, 1956, art. 19, for the n >= 2 terms)
+
+    g(phi - alpha) = P [R / (2 pi EA) + R^3 / (pi EI) sum_{n>=2} cos n(phi - alpha) / (n^2 - 1)^2]
+
+(the n = 1 term, a shift of the whole ring, is held by the cam). The tooth forces' radial
+resultant W (:func:`.ratings.radial_load`) pushes the ring in at both major axes;
+ball j at psi_j pushes it out by Q_j >= 0. With the cam and inner ring rigid, ball j
+is compressed by the ring's inward displacement there,
+
+    u_j = W (g(psi_j) + g(psi_j - pi)) - sum_k g(psi_j - psi_k) Q_k = C Q_j^(2/3)   (Q_j > 0)
+    u_j <= 0                                                                       (Q_j = 0)
+
+which is the minimum of the complementary energy
+Pi(Q) = Q.G.Q / 2 - W Q.g + 3/5 C sum Q_j^(5/3) over Q >= 0 (convex: G is a
+flexibility), solved by Newton's method (:func:`ball_loads`). The bearing's give at the major axis is
+the ring's inward displacement under the load, u(0); it is taken with a ball under
+the major axis and with the major axis between two balls, whichever is larger.
+
+Static capacity. A ball's largest pressure p0 = 3 Q / (2 pi a b) (the inner contact's,
+the higher) is held to STATIC_LIMIT, the contact stress at which ISO 76 sets a radial
+ball bearing's static load rating (4200 MPa; the permanent set there is 1e-4 D_w).
+
+Left out: the cam's preload of the balls (the ovalised ring presses on them before any
+torque; Hertz contacts stiffen with load, so the give from zero load is an upper bound
+of this part) and the cam's own give. Rollers and discs (``two_rollers``,
+``four_rollers``, ``disc``) carry no such bearing: their give is 0 (rigid).
+"""
+import functools
+import math
+from collections import namedtuple
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.special import ellipe, ellipk
+
+from .errors import DesignError
+from .material import STEEL
+from .stress import curvature_change
+
+#: the default ball diameter D_w = BALL_SHARE t_b
+BALL_SHARE = 0.6
+#: the default ball pitch (x D_w) of the largest even ball count
+BALL_PITCH = 1.5
+#: groove radius / ball diameter f of both rings
+CONFORMITY = 0.52
+#: the fewest balls a bearing can have
+MIN_BALLS = 4
+#: terms of the ring's Fourier series: SERIES x Z_b (the tail is below 1e-9 of the sum)
+SERIES = 64
+#: the largest ball pressure (MPa): ISO 76:2006's basis of the static load rating of
+#: radial ball bearings
+STATIC_LIMIT = 4200.0
+#: Newton's method of the ball loads: the largest residual (x the load's push) and steps
+NEWTON_TOLERANCE = 1e-13
+NEWTON_STEPS = 100
+#: the wave generators that run on this bearing (the others are taken rigid)
+WITH_BEARING = ("ellipse", "cosine", "cam", "cam_polynomial")
+
+Bearing = namedtuple("Bearing", "balls ball_diameter pitch_radius ring bore contact ei ea pressure")
+"""balls Z_b, ball_diameter D_w (mm), pitch_radius r_pw (mm), ring thickness t_o of each
+ring (mm), bore r_bore (mm), contact C (mm / N^(2/3), both contacts of a ball), ei and ea
+of the ring over the balls (N mm^2, N), pressure P of the inner contact, the higher
+(MPa / N^(1/3): p0 = P Q^(1/3))."""
+
+
+def geometry(design):
+    """(Z_b, D_w, r_pw, t_o, r_bore) of the design's bearing (module docstring), refused
+    in one line when the balls do not fit."""
+    t_b = design.bearing
+    bore = design.r_m + design.bore_offset
+    ball = design.ball_diameter or BALL_SHARE * t_b
+    if ball >= t_b:
+        raise DesignError("ball_diameter", f"{ball:g} mm: allowed 0 (= {BALL_SHARE:g} t_b) or 0 < ball_diameter < "
+                          f"t_b = {t_b:.4g} mm (the bearing's radial thickness, which holds both rings)")
+    r_pw = bore - t_b / 2
+    room = int(math.floor(2 * math.pi * r_pw / ball))  # balls touching all round
+    balls = design.bearing_balls or 2 * int(math.floor(math.pi * r_pw / (BALL_PITCH * ball)))
+    if not MIN_BALLS <= balls <= room:
+        raise DesignError("bearing_balls", f"{balls}: allowed 0 (the default) or {MIN_BALLS} <= bearing_balls <= "
+                          f"{room} (balls of {ball:.4g} mm on a pitch circle of {2 * r_pw:.4g} mm)")
+    return balls, ball, r_pw, (t_b - ball) / 2, bore
+
+
+def hertz_constant(kx, ky, material=STEEL):
+    """C (mm / N^(2/3)) of a point contact, delta = C Q^(2/3) (:func:`hertz`)."""
+    return hertz(kx, ky, material)[0]
+
+
+def hertz(kx, ky, material=STEEL):
+    """(C, P): a point contact's approach delta = C Q^(2/3) (mm) and its largest
+    pressure p0 = 3 Q / (2 pi a b) = P Q^(1/3) (MPa), Q in N; kx, ky (1/mm) the
+    relative curvatures along the two principal directions (each the sum of both
+    bodies' curvatures, convex > 0; 2A and 2B of the module docstring), both bodies of
+    ``material`` (E N/mm^2, nu)."""
+    e_mod, nu = material
+    e_star = e_mod / (2 * (1 - nu ** 2))
+    a_half, b_half = sorted((kx / 2, ky / 2))  # A <= B
+    if a_half <= 0:
+        raise ValueError("a point contact needs both relative curvatures > 0")
+    ratio = b_half / a_half
+    if ratio - 1 < 1e-12:
+        m = 0.0
+    else:
+        def excess(m):
+            k, e = ellipk(m), ellipe(m)
+            return (e / (1 - m) - k) / (k - e) - ratio
+        m = brentq(excess, 1e-14, 1 - 1e-16, xtol=1e-16, rtol=1e-14)
+    if m == 0.0:  # a circle: (K - E) / e^2 -> pi / 4
+        k_int, share = math.pi / 2, math.pi / 4
+    else:
+        k_int = float(ellipk(m))
+        share = (k_int - float(ellipe(m))) / m
+    a = (3 * share / (2 * math.pi * a_half * e_star)) ** (1 / 3)  # at Q = 1 N
+    return a_half * a ** 2 * k_int / share, 3 / (2 * math.pi * a * a * math.sqrt(1 - m))
+
+
+def of(design, youngs_modulus=STEEL[0]):
+    """The :class:`Bearing` of a design; ``youngs_modulus`` the flexspline's (N/mm^2)."""
+    balls, ball, r_pw, ring, bore = geometry(design)
+    kappa = 1 / design.r_m + float(curvature_change(design, np.array([0.0]))[0])
+    inner = 1 / (1 / kappa - (design.r_m - (r_pw - ball / 2)))
+    outer = 1 / (1 / kappa - (design.r_m - (r_pw + ball / 2)))
+    across = 2 / ball - 1 / (CONFORMITY * ball)
+    c_in, p_in = hertz(2 / ball + inner, across)
+    c_out, p_out = hertz(2 / ball - outer, across)
+    b, s, e_b = design.face_width, design.rim, STEEL[0]
+    ei = b * (youngs_modulus * s ** 3 + e_b * ring ** 3) / 12
+    ea = b * (youngs_modulus * s + e_b * ring)
+    return Bearing(balls, ball, r_pw, ring, bore, c_in + c_out, ei, ea, max(p_in, p_out))
+
+
+def green(bearing, angle):
+    """g(angle) (mm/N): the ring's radial displacement per newton of a radial point load
+    at angle 0 (module docstring), for an array of angles (rad)."""
+    radius = bearing.bore
+    n = np.arange(2, SERIES * bearing.balls + 2, dtype=float)
+    weights = 1 / (n ** 2 - 1) ** 2
+    series = np.cos(np.multiply.outer(np.asarray(angle, dtype=float), n)) @ weights
+    return radius / (2 * math.pi * bearing.ea) + radius ** 3 / (math.pi * bearing.ei) * series
+
+
+@functools.lru_cache(maxsize=16)
+def _influence(bearing, offset):
+    """(G, g): the ring's flexibility between the balls (mm/N, circulant) and its
+    displacement at each ball per newton at both major axes (mm/N)."""
+    z = bearing.balls
+    psi = offset + 2 * math.pi * np.arange(z) / z
+    ring = green(bearing, 2 * math.pi * np.arange(z) / z)  # g(psi_j - psi_k) depends on j - k only
+    flex = ring[(np.arange(z)[:, None] - np.arange(z)[None, :]) % z]
+    return flex, green(bearing, psi) + green(bearing, psi - math.pi)
+
+
+def ball_loads(bearing, load, offset=0.0):
+    """(Q, u): each ball's load (N) and the ring's inward displacement at each ball (mm)
+    under the radial load ``load`` W (N) at both major axes, ball 0 at angle ``offset``
+    (rad) from the major axis.
+
+    Solved for the displacements: with Q(u) = (max(u, 0) / C)^(3/2) the conditions of
+    the module docstring are the one equation R(u) = u + G Q(u) - W g = 0, smooth
+    (dQ/du = 3/2 u^(1/2) / C^(3/2) vanishes at contact), whose Jacobian I + G diag(dQ/du)
+    Newton's method takes to the root, halving a step that does not shrink |R|. It is
+    the minimum of the complementary energy (a second method in the tests) in a tenth of
+    the time, to the last digit."""
+    z = bearing.balls
+    flex, unit_push = _influence(bearing, offset)
+    push = load * unit_push
+    if load <= 0:
+        return np.zeros(z), push
+    c15 = bearing.contact ** 1.5
+    u = push.copy()
+    scale = float(np.abs(push).max())
+
+    def residual(u):
+        q = np.maximum(u, 0.0) ** 1.5 / c15
+        return u + flex @ q - push, q
+
+    r, q = residual(u)
+    for _ in range(NEWTON_STEPS):
+        norm = float(np.abs(r).max())
+        if norm <= NEWTON_TOLERANCE * scale:
+            return q, u
+        slope = 1.5 * np.sqrt(np.maximum(u, 0.0)) / c15
+        on = slope > 0  # the Jacobian's other columns are the identity's
+        step = r.copy()
+        if on.any():
+            step[on] = np.linalg.solve(np.eye(int(on.sum())) + flex[np.ix_(on, on)] * slope[on][None, :], r[on])
+            step[~on] = r[~on] - flex[np.ix_(~on, on)] @ (slope[on] * step[on])
+        t = 1.0
+        while True:
+            trial, q_trial = residual(u - t * step)
+            if float(np.abs(trial).max()) < norm or t < 1e-6:
+                break
+            t /= 2
+        u, r, q = u - t * step, trial, q_trial
+    raise ArithmeticError(f"the bearing's ball loads did not converge in {NEWTON_STEPS} Newton steps")
+
+
+def give(bearing, load):
+    """The bearing's radial give at the major axis (mm) under W = ``load`` (N) at each
+    major axis: the ring's inward displacement under the load, the larger of a ball
+    under the major axis and the major axis between two balls (module docstring)."""
+    if bearing is None or load <= 0:
+        return 0.0
+    return max(load * under - float(ring @ ball_loads(bearing, load, offset)[0])
+               for offset, under, ring in _at_major_axis(bearing))
+
+
+def pressure(bearing, load):
+    """The largest Hertz pressure p0 (MPa) of the balls under W = ``load`` (N) at each
+    major axis, over both ball positions of :func:`give` (0 without a bearing)."""
+    if bearing is None or load <= 0:
+        return 0.0
+    most = max(float(ball_loads(bearing, load, offset)[0].max()) for offset, _, _ in _at_major_axis(bearing))
+    return bearing.pressure * most ** (1 / 3)
+
+
+@functools.lru_cache(maxsize=16)
+def _at_major_axis(bearing):
+    """((offset, g(0) + g(pi), g(-psi_j)) for a ball under the major axis and for the
+    major axis between two balls."""
+    out = []
+    for offset in (0.0, math.pi / bearing.balls):
+        psi = offset + 2 * math.pi * np.arange(bearing.balls) / bearing.balls
+        out.append((offset, float(green(bearing, np.array([0.0, math.pi])).sum()), green(bearing, -psi)))
+    return tuple(out)
+
+
+def for_design(design, youngs_modulus=STEEL[0]):
+    """The :class:`Bearing` of a design whose wave generator runs on one, else None."""
+    return of(design, youngs_modulus) if design.wave_generator in WITH_BEARING else None

@@ -1,0 +1,190 @@
+"""The wave generator's flexible bearing (core.bearing): the Hertz point contact
+against Hertz's sphere and a brute-force contact solver, the ring's series against
+Roark's thin ring, the ball loads against their own contact conditions and a stiff
+ring's even share, and the ratcheting torque that uses them."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from freecad_harmonic.core import bearing, ratings
+from freecad_harmonic.core.design import Design
+from freecad_harmonic.core.errors import DesignError
+from freecad_harmonic.core.material import STEEL
+
+E_STAR = STEEL[0] / (2 * (1 - STEEL[1] ** 2))
+
+
+def test_a_sphere_on_a_flat_is_hertz():
+    """delta = (9 Q^2 / (16 E*^2 R))^(1/3) for a sphere of radius R on a flat."""
+    for radius in (0.5, 3.0, 40.0):
+        expected = (9 / (16 * E_STAR ** 2 * radius)) ** (1 / 3)
+        assert bearing.hertz_constant(1 / radius, 1 / radius) == pytest.approx(expected, rel=1e-9)
+
+
+def test_a_spheres_pressure_is_hertz():
+    """p0 = (6 Q E*^2 / (pi^3 R^2))^(1/3) for a sphere of radius R on a flat."""
+    for radius in (0.5, 3.0):
+        expected = (6 * E_STAR ** 2 / (math.pi ** 3 * radius ** 2)) ** (1 / 3)
+        assert bearing.hertz(1 / radius, 1 / radius)[1] == pytest.approx(expected, rel=1e-9)
+
+
+def _log_plus(u, v):
+    """ln(u + hypot(u, v)), without the cancellation of u < 0."""
+    r = np.hypot(u, v)
+    return np.where(u > 0, np.log(np.abs(u) + r), np.log(v ** 2 / (r - u)))
+
+
+def _love(x, y, a, b):
+    """Surface approach (x E*) at (x, y) under a unit pressure on the rectangle
+    |x| <= a, |y| <= b of a half-space: (1 / pi) of the integral of 1 / r over it
+    (Love 1929), from the primitive x ln(y + r) + y ln(x + r)."""
+    def term(u, v):
+        return u * _log_plus(v, u) + v * _log_plus(u, v)
+    return (term(x + a, y + b) - term(x + a, y - b) - term(x - a, y + b) + term(x - a, y - b)) / math.pi
+
+
+def _brute_force(kx, ky, delta, cells=16):
+    """The load (N) at an approach delta of two bodies whose gap is kx x^2 / 2 + ky y^2 / 2,
+    from a grid of pressure cells and the half-space's influence (no Hertz theory); the
+    grid grows until the contact stays inside it."""
+    half = [math.sqrt(2 * delta / k) for k in (kx, ky)]
+    for _ in range(6):
+        hx, hy = half[0] / cells, half[1] / cells
+        xs = (np.arange(2 * cells) - cells + 0.5) * hx
+        ys = (np.arange(2 * cells) - cells + 0.5) * hy
+        x, y = (v.ravel() for v in np.meshgrid(xs, ys, indexing="ij"))
+        influence = _love(x[:, None] - x[None, :], y[:, None] - y[None, :], hx / 2, hy / 2) / E_STAR
+        gap = kx * x ** 2 / 2 + ky * y ** 2 / 2 - delta
+        active = gap < 0
+        for _ in range(60):
+            p = np.zeros(x.size)
+            p[active] = np.linalg.solve(influence[np.ix_(active, active)], -gap[active])
+            opened = gap + influence @ p
+            now = (active & (p > 0)) | (~active & (opened < 0))
+            if np.array_equal(now, active):
+                break
+            active = now
+        edge_x = np.abs(x) > (cells - 1) * hx
+        edge_y = np.abs(y) > (cells - 1) * hy
+        grow = [bool(np.any(active & edge_x)), bool(np.any(active & edge_y))]
+        if not any(grow):
+            return float(p.sum() * hx * hy)
+        half = [h * (1.5 if g else 1.0) for h, g in zip(half, grow)]
+    raise AssertionError("the contact does not fit the grid")
+
+
+@settings(max_examples=4, deadline=None)
+@given(ratio=st.floats(1.0, 30.0), radius=st.floats(0.3, 30.0))
+def test_the_point_contact_against_a_brute_force_contact_solver(ratio, radius):
+    """For any curvature ratio (a bearing's ball in its groove is about 26), the load at
+    the approach Hertz gives, solved again on a grid of pressure cells, is Hertz's to 3 %."""
+    kx, ky = 1 / radius, ratio / radius
+    c = bearing.hertz_constant(kx, ky)
+    load = 10.0
+    delta = c * load ** (2 / 3)
+    assert _brute_force(kx, ky, delta) == pytest.approx(load, rel=0.03)
+
+
+def test_the_ring_is_roarks_thin_ring():
+    """Two opposite inward loads W on a thin ring (no stretch): the loaded diameter
+    shortens by (pi/4 - 2/pi) W R^3 / EI, the other lengthens by (2/pi - 1/2) W R^3 / EI
+    (Roark, table 9.2 case 1)."""
+    ring = bearing.Bearing(40, 1.2, 18.0, 0.4, 19.0, 1e-3, 0.2 * 210000.0, math.inf, 1.0)
+    unit = ring.bore ** 3 / ring.ei
+    at = lambda phi: float(bearing.green(ring, np.array([phi])).sum() + bearing.green(ring, np.array([phi - math.pi])).sum())  # noqa: E731
+    assert at(0.0) == pytest.approx((math.pi / 4 - 2 / math.pi) / 2 * unit, rel=1e-9)
+    assert at(math.pi / 2) == pytest.approx(-(2 / math.pi - 0.5) / 2 * unit, rel=1e-9)
+
+
+def test_the_ball_loads_keep_their_contact_conditions():
+    """A ball that carries load is compressed by the ring's displacement there, C Q^(2/3);
+    a ball that carries none sees the ring lifted off it."""
+    held = bearing.of(Design())
+    for load in (5.0, 200.0, 5000.0):
+        for offset in (0.0, math.pi / held.balls):
+            q, u = bearing.ball_loads(held, load, offset)
+            scale = float(np.abs(u).max())
+            on = q > 1e-9 * load
+            assert on.sum() >= 2
+            assert np.allclose(u[on], held.contact * q[on] ** (2 / 3), rtol=1e-5, atol=1e-7 * scale)
+            assert np.all(u[~on] <= 1e-7 * scale)
+
+
+def test_the_ball_loads_minimise_the_complementary_energy():
+    """A second method: the ball loads that minimise Q.G.Q / 2 - W Q.g + 3/5 C sum Q^(5/3)
+    over Q >= 0 (scipy's L-BFGS-B) are Newton's, to 1e-5 of the largest."""
+    from scipy.optimize import minimize
+    held = bearing.of(Design(module=0.5, z_flex=120, z_circular=122))
+    flex, unit = bearing._influence(held, 0.0)
+    for load in (20.0, 2000.0):
+        scale = load / held.balls
+
+        def energy(x):
+            q = np.maximum(x, 0.0) * scale
+            fq = flex @ q
+            return (0.5 * q @ fq - load * unit @ q + 0.6 * held.contact * np.sum(q ** (5 / 3)),
+                    (fq - load * unit + held.contact * q ** (2 / 3)) * scale)
+        found = minimize(energy, np.ones(held.balls), jac=True, method="L-BFGS-B",
+                         bounds=[(0.0, None)] * held.balls, options={"ftol": 1e-16, "gtol": 1e-14, "maxiter": 20000})
+        q = bearing.ball_loads(held, load)[0]
+        assert np.abs(found.x * scale - q).max() < 1e-4 * q.max()
+
+
+def test_a_ring_that_only_stretches_shares_the_load_evenly():
+    """A ring that does not bend (EI -> infinity) is squeezed evenly: every ball carries
+    the same Q, and u = R (2 W - Z_b Q) / (2 pi EA) = C Q^(2/3) (one equation, solved
+    here by bisection) is the give."""
+    from scipy.optimize import brentq
+    held = bearing.of(Design())._replace(ei=1e30)
+    load, z = 300.0, held.balls
+    hoop = lambda q: held.bore * (2 * load - z * q) / (2 * math.pi * held.ea)  # noqa: E731
+    q = brentq(lambda q: hoop(q) - held.contact * q ** (2 / 3), 0.0, 2 * load / z, xtol=1e-14)
+    assert bearing.give(held, load) == pytest.approx(hoop(q), rel=1e-6)
+    assert np.allclose(bearing.ball_loads(held, load)[0], q, rtol=1e-6)
+
+
+def test_the_give_grows_slower_than_the_load():
+    """Hertz contacts stiffen with load: twice the load gives less than twice the give,
+    but more than 2^(2/3) of it (the ring's bending is linear)."""
+    held = bearing.of(Design())
+    one, two = bearing.give(held, 100.0), bearing.give(held, 200.0)
+    assert 2 ** (2 / 3) * one < two < 2 * one
+
+
+def test_the_ratcheting_torque_closes_the_meshing_depth():
+    """At the ratcheting torque the rim's and the bearing's gives add up to the meshing
+    depth, below the torque of a rigid bearing; rollers are taken as rigid."""
+    from freecad_harmonic.core.pipeline import run_design
+    result = run_design(Design())
+    mesh = ratings.mesh_of(result)
+    torque = mesh.ratcheting_torque()
+    rigid = mesh.ratcheting_torque(rigid_bearing=True)
+    assert 0 < torque < rigid
+    w = mesh.radial(torque)
+    assert sum(mesh.gives(w)) == pytest.approx(mesh.depth, rel=1e-4)
+    assert mesh.c_r * mesh.radial(rigid) == pytest.approx(mesh.depth, rel=1e-4)
+
+
+def test_the_bearing_limit_holds_the_balls_to_their_static_pressure():
+    """At the bearing's limit torque the most loaded ball's Hertz pressure is ISO 76's
+    4200 MPa; a drive on rollers has no bearing, its ratcheting that of a rigid one."""
+    from freecad_harmonic.core.pipeline import run_design
+    mesh = ratings.mesh_of(run_design(Design()))
+    torque = mesh.rating()["limits"]["bearing"]
+    assert bearing.pressure(mesh.bearing, mesh.radial(torque)) == pytest.approx(bearing.STATIC_LIMIT, rel=1e-4)
+    rollers = ratings.mesh_of(run_design(Design(wave_generator="two_rollers")))
+    assert rollers.bearing is None and "bearing" not in rollers.rating()["limits"]
+    assert rollers.ratcheting_torque() == rollers.ratcheting_torque(rigid_bearing=True)
+
+
+def test_bad_balls_are_refused_in_one_line():
+    """Balls as thick as the bearing, or more than fit on its pitch circle."""
+    with pytest.raises(DesignError, match=r"^ball_diameter: 2.5 mm: allowed") as err:
+        Design(ball_diameter=2.5)
+    assert "\n" not in str(err.value)
+    with pytest.raises(DesignError, match=r"^bearing_balls: 500: allowed 0 \(the default\) or 4 <="):
+        Design(bearing_balls=500)
+    assert bearing.geometry(Design(bearing_balls=12, ball_diameter=1.5))[:2] == (12, 1.5)
+    assert Design(wave_generator="two_rollers", bearing_balls=500).bearing_balls == 500  # no bearing: not checked
