@@ -6,7 +6,7 @@ core.rims): each model meshed by Gmsh and solved by CalculiX from decks written 
   tooth-space root and the outer diameter (a quarter, held on its two symmetry lines),
   two opposite outward loads W at the major axis; the outward displacement of the
   rim's outer surface on the load line per newton, against
-  :func:`..core.rims.radial_compliance` (Roark's thin ring).
+  :func:`..core.rims.radial_compliance` (Michell's annulus).
 - ``tube``: a length l of a cup's or hat's tube (mean radius r_m, wall t), second-order
   tetrahedra, one end held, the other end a rigid body turned by a moment T about the
   axis; its twist per unit torque scaled to the body length L (the twist of a tube is

@@ -20,7 +20,7 @@ MODEL = ("pairs around the whole circumference, gaps and normals from the exact 
          "--fem-check); the wave generator, its bearing and the circular spline's rim rigid in torsion: "
          "the stiffness is that of the mesh alone")
 RATING_MODEL = ("ratcheting: the radial resultant of the pair forces at each major axis pushes the circular "
-                "spline's rim out (thin ring, Roark table 9.2 case 1) and the flexspline in on the wave "
+                "spline's rim out (an annulus in plane stress, Michell's series) and the flexspline in on the wave "
                 "generator's flexible bearing (Hertz ball contacts under the ring of its outer ring and the "
                 "flexspline's rim) until the two gives reach the meshing depth (cam rigid; rollers and discs "
                 "rigid); "

@@ -1,6 +1,6 @@
 """The closed-form compliances of the load analysis against the project's own
 CalculiX models (cad.fem_checks: Gmsh and CalculiX decks, no FreeCAD document): the
-circular spline's rim (Roark's thin ring) within 10 %, a cup's tube in torsion within
+circular spline's rim (Michell's annulus) within 10 %, a cup's tube in torsion within
 1 %, the flexspline tooth within 10 % over the working flank of designs drawn over the
 documented range (none of them among the designs its weights were fitted on); the
 models' own sanity (a ring twice as thick is about eight times stiffer in the FEM too,
@@ -24,10 +24,17 @@ def default():
     return run_design(Design())
 
 
-def test_rim_against_roarks_thin_ring(default):
+def test_rim_against_the_annulus(default):
+    """The rim's give (Michell's annulus in plane stress) against CalculiX from a thin
+    rim to one three times its radius across: the formula is the softer, by less than
+    10 % (CalculiX's plane-stress layer of the face width bends, on a thin wide rim,
+    nearer plane strain, 1 / (1 - nu^2) = 1.099 stiffer) and within 3 % on a thick one."""
     root = default.figures["circular_spline_root_radius"]
     c = fem_checks.rim_check(default.design, root)
-    assert c["formula"] / c["fem"] == pytest.approx(1.0, abs=0.10)
+    assert 0.0 <= c["formula"] / c["fem"] - 1 < 0.10
+    for outer, within in ((60.0, 0.04), (80.0, 0.02)):
+        thick = fem_checks.rim_check(default.design, root, outer_diameter=outer)
+        assert abs(thick["formula"] / thick["fem"] - 1) < within, outer
     thick = fem_checks.rim_check(default.design, root, outer_diameter=2 * (root + 2 * (22.2 - root)))
     assert 5.0 < c["fem"] / thick["fem"] < 9.0  # I ~ h^3: about 8 times stiffer, less the larger radius
 

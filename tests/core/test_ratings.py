@@ -50,18 +50,32 @@ def test_flank_curvature_is_the_tooths_own_arcs(mesh):
     assert np.sum(np.isclose(k, concave, rtol=0.01)) >= 10
 
 
-def test_ring_stretch_against_a_unit_load_integral():
+def test_the_rims_annulus_tends_to_the_thin_ring():
     """dD of a thin ring under two opposite loads W, by Castigliano: M(t) = W R
-    (1/pi - sin(t) / 2) for 0 <= t <= pi, dD = 4 / (E I) int_0^(pi/2) M dM/dW R dt."""
+    (1/pi - sin(t) / 2) for 0 <= t <= pi, dD = 4 / (E I) int_0^(pi/2) M dM/dW R dt, plus
+    the hoop stretch W R / (pi E A). The exact annulus (Michell's series) tends to it as
+    the rim thins, its error falling as (h / R)^2."""
     moment = lambda t: (1 / np.pi - np.sin(t) / 2)
     integral = quad(lambda t: moment(t) ** 2, 0, np.pi / 2)[0]
     assert 4 * integral == pytest.approx(rims.RING_STRETCH, rel=1e-9)
+    errors = []
+    for rho in (0.9, 0.99, 0.999):
+        h, radius = 1 - rho, (1 + rho) / 2
+        thin = 4 * integral * radius ** 3 / (2 * h ** 3 / 12) + radius / (np.pi * h)
+        errors.append(abs(rims.annulus_give(rho, 0.3) / thin - 1))
+    assert errors[1] < 3e-4 and errors[2] < 3e-6 and errors[0] > 30 * errors[1]
     d = Design()
     c = rims.radial_compliance(d, d.r_g + 0.2, given=50.0)
-    r_out, r_in = 25.0, d.r_g + 0.2
-    inertia = d.face_width * (r_out - r_in) ** 3 / 12
-    assert c == pytest.approx(4 * integral * ((r_out + r_in) / 2) ** 3 / (2 * 210000.0 * inertia), rel=1e-9)
+    assert c == pytest.approx(rims.annulus_give((d.r_g + 0.2) / 25.0, 0.3) / (d.face_width * 210000.0), rel=1e-12)
     assert rims.outer_diameter(d) == pytest.approx(2 * (d.r_g + max(8 * d.module, 0.1 * d.r_g)))
+
+
+def test_a_disc_with_a_small_hole_under_two_loads():
+    """Two opposite forces P on a small hole (a / b -> 0) are a force dipole of strength
+    2 a P: the outer surface's give falls in proportion to the hole."""
+    rhos = (0.01, 0.005, 0.0025)
+    per = [rims.annulus_give(rho, 0.3) / rho for rho in rhos]
+    assert abs(per[2] / per[1] - 1) < 0.01 and abs(per[1] / per[0] - 1) < 0.02
 
 
 def test_ratcheting_where_the_rims_give_reaches_the_meshing_depth(mesh):
@@ -74,7 +88,8 @@ def test_ratcheting_where_the_rims_give_reaches_the_meshing_depth(mesh):
     root = r.figures["circular_spline_root_radius"]
     h = rims.outer_diameter(mesh.design) / 2 - root
     thick = ratings.mesh_of(r, outer_diameter=2 * (root + 2 * h))
-    assert thick.c_r == pytest.approx(mesh.c_r / 8 * ((root + h) / (root + h / 2)) ** 3, rel=1e-9)
+    thin_ring = mesh.c_r / 8 * ((root + h) / (root + h / 2)) ** 3  # I ~ h^3, R^3
+    assert 0.9 * thin_ring < thick.c_r < 1.1 * thin_ring
     assert thick.ratcheting_torque() > 2 * t
 
 
