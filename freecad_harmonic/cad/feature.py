@@ -39,6 +39,9 @@ def _pin_figure(pins, path):
 
 #: design keys a ring body's engine result does not depend on (edits recompute only the solids)
 RING_INDEPENDENT = ("face_width", "body_length", "relief")
+#: the bearing's balls move no tooth: the engine result is cached without them, and
+#: the load figures take the drive's own (with its own bearing thickness)
+BALL_KEYS = ("bearing_balls", "ball_diameter")
 
 
 def built_width(obj, design):
@@ -269,6 +272,8 @@ class HarmonicDrive:
                 keyed.pop(name, None)
         if data.get("wave_generator") not in CAMS:  # the bearing moves the neutral curve of a cam only
             keyed.pop("bearing_thickness", None)
+        for name in BALL_KEYS:
+            keyed.pop(name, None)
         if data.get("wave_generator") not in ANGLED:
             keyed.pop("contact_angle", None)
         key = json.dumps(keyed, sort_keys=True) + _file_stamp(data)
@@ -305,6 +310,8 @@ class HarmonicDrive:
             bodydims.check(d, **body_dimensions(obj)._asdict())
             if d.wave_generator not in ROLLING:
                 bodies.bearing_thickness(self.body_design(obj, result))
+            if any(k in BALL_KEYS for k in self.load_changes(obj, result)):
+                d.replace(**self.load_changes(obj, result))  # refuses balls that do not fit
         except DesignError as exc:
             return self.refuse(obj, str(exc))
         note = update_sketch(obj, result)
@@ -337,23 +344,37 @@ class HarmonicDrive:
         note = "; ".join(n for n in (note, load_note) if n)
         obj.Status = "ok" + (f"; {note}" if note else "")
 
+    @staticmethod
+    def load_changes(obj, result):
+        """{key: value} of the drive's own that the cached engine result may lack and the
+        load figures need: a ring's FaceWidth, the bearing's thickness and balls."""
+        d = result.design
+        own = {"face_width": built_width(obj, d), "bearing_thickness": value(obj, "BearingThickness"),
+               "bearing_balls": int(getattr(obj, "BearingBalls", d.bearing_balls)),
+               "ball_diameter": value(obj, "BallDiameter") if hasattr(obj, "BallDiameter") else d.ball_diameter}
+        return {k: v for k, v in own.items() if getattr(d, k) != v}
+
     def _load(self, obj, result, outer):
         """The load figures (LOAD_OUTPUTS) at LoadTorque; a note when they cannot be had."""
         torque = getattr(obj, "LoadTorque", LOAD_TORQUE)
-        width = built_width(obj, result.design)
-        if self._kept("_load_inputs", result, torque, outer, width):
+        try:
+            changes = self.load_changes(obj, result)
+        except (DesignError, ValueError) as exc:
+            changes = str(exc)
+        inputs = (torque, outer, json.dumps(changes, sort_keys=True))
+        if self._kept("_load_inputs", result, *inputs):
             return self._load_note  # the same mesh at the same torque: its figures are set already
         self._load_note = self._load_figures(obj, result, outer, torque)
-        self._load_inputs = (result, torque, outer, width)
+        self._load_inputs = (result,) + inputs
         return self._load_note
 
     def _load_figures(self, obj, result, outer, torque):
         try:
             if not (math.isfinite(torque) and 0 <= torque <= 1e6):
                 raise DesignError("LoadTorque", f"{torque!r}: allowed 0 to 1e6 N m")
-            width = built_width(obj, result.design)
-            if result.design.face_width != width:  # a ring's cached result, another FaceWidth
-                result = dataclasses.replace(result, design=result.design.replace(face_width=width))
+            changes = self.load_changes(obj, result)
+            if changes:  # a cached result of another FaceWidth or bearing
+                result = dataclasses.replace(result, design=result.design.replace(**changes))
             mesh = ratings.mesh_of(result, outer_diameter=outer)
             rating = mesh.rating()
             _, forces = mesh.solve(torque * 1e3)

@@ -73,3 +73,27 @@ def test_load_properties_follow_a_face_width_edit_of_a_ring(drive, doc):
     assert np.allclose(drive.ToothForces, forces, rtol=0.0, atol=1e-9 * forces.max())
     assert drive.TorsionalStiffness == pytest.approx(mesh.stiffness() / 1e3, rel=1e-9)
     assert drive.TorsionalStiffness > 1.3 * before  # twice the width: every compliance halves
+
+
+def test_the_bearings_balls_move_the_ratcheting_not_the_engine(drive, doc):
+    """BearingBalls and BallDiameter move no tooth: an edit keeps the engine result and
+    gives the ratcheting torque of a fresh run with those balls; balls that do not fit
+    are one line in Status naming the key, the figures kept."""
+    from freecad_harmonic.core import ratings, run_design
+
+    doc.recompute()
+    result = drive.Proxy.result(drive)
+    before = drive.RatchetingTorque
+    drive.BearingBalls = 16
+    drive.BallDiameter = 1.5
+    doc.recompute()
+    assert drive.Status.startswith("ok") and drive.Proxy.result(drive) is result
+    fresh = ratings.mesh_of(run_design(result.design.replace(bearing_balls=16, ball_diameter=1.5)),
+                            outer_diameter=drive.OuterDiameter.Value)
+    expected = fresh.rating()["ratcheting_torque"] / 1e3
+    assert drive.RatchetingTorque == pytest.approx(expected, rel=1e-9)
+    assert drive.RatchetingTorque < before  # fewer balls give more
+    drive.BearingBalls = 500
+    doc.recompute()
+    assert drive.Status.startswith("error") and "bearing_balls" in drive.Status and "\n" not in drive.Status
+    assert drive.RatchetingTorque == pytest.approx(expected, rel=1e-9)
