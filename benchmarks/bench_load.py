@@ -13,12 +13,28 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from bench_engine import median_ms  # noqa: E402  (this folder is on the path of a script run here)
-from freecad_harmonic.core import Design, coning, load, ratings, run_design  # noqa: E402
+from freecad_harmonic.core import Design, bearing, coning, load, ratings, rims, run_design  # noqa: E402
 
 
 def median_time(fn, runs):
     """Median wall time (s) of ``runs`` calls (bench_engine's timer)."""
     return median_ms(fn, runs) / 1e3
+
+
+def _energy_minimum(held, load_n):
+    """The ball loads of one position as the minimum of the complementary energy
+    (scipy's L-BFGS-B): the method core.bearing measured its Newton solve against."""
+    from scipy.optimize import minimize
+    flex, unit = bearing._influence(held, 0.0)
+    scale = load_n / held.balls
+
+    def energy(x):
+        q = np.maximum(x, 0.0) * scale
+        fq = flex @ q
+        return (0.5 * q @ fq - load_n * unit @ q + 0.6 * held.contact * np.sum(q ** (5 / 3)),
+                (fq - load_n * unit + held.contact * q ** (2 / 3)) * scale)
+    return minimize(energy, np.ones(held.balls), jac=True, method="L-BFGS-B", bounds=[(0.0, None)] * held.balls,
+                    options={"ftol": 1e-16, "gtol": 1e-14, "maxiter": 20000}).x * scale
 
 
 def main():
@@ -32,6 +48,12 @@ def main():
           f"{median_time(lambda: load.transmission_error(d, r.outline, curves, 30000.0), 3):.2f} s")
     print(f"transmission error, 181 positions: "
           f"{median_time(lambda: load.transmission_error(d, r.outline, curves, 30000.0, count=181), 1):.2f} s")
+    held = bearing.of(d)
+    print(f"bearing's give at W = 400 N (ball loads by Newton's method, both ball positions): "
+          f"{median_ms(lambda: bearing.give(held, 400.0), 21):.2f} ms; the same ball loads by L-BFGS-B on the "
+          f"complementary energy: {median_ms(lambda: _energy_minimum(held, 400.0), 5):.1f} ms a position")
+    root = r.figures["circular_spline_root_radius"]
+    print(f"the rim's annulus series (default): {median_ms(lambda: rims.radial_compliance(d, root), 21):.2f} ms")
     dense = np.linspace(-0.3, 0.3, 10001)
     pts = np.column_stack([dense, 0.32 * np.cos(np.pi * dense / 0.6) ** 2 - 0.18]).tolist()
     dd = Design.from_dict({"tooth": {"form": "custom", "points": pts}})

@@ -110,19 +110,29 @@ of the ring over the balls (N mm^2, N), pressure P of the inner contact, the hig
 
 def geometry(design):
     """(Z_b, D_w, r_pw, t_o, r_bore) of the design's bearing (module docstring), refused
-    in one line when the balls do not fit."""
+    in one line, naming the key to change, when the balls do not fit."""
     t_b = design.bearing
     bore = design.r_m + design.bore_offset
     ball = design.ball_diameter or BALL_SHARE * t_b
-    if ball >= t_b:
+    if design.ball_diameter and ball >= t_b:
         raise DesignError("ball_diameter", f"{ball:g} mm: allowed 0 (= {BALL_SHARE:g} t_b) or 0 < ball_diameter < "
                           f"t_b = {t_b:.4g} mm (the bearing's radial thickness, which holds both rings)")
     r_pw = bore - t_b / 2
-    room = int(math.floor(2 * math.pi * r_pw / ball))  # balls touching all round
-    balls = design.bearing_balls or 2 * int(math.floor(math.pi * r_pw / (BALL_PITCH * ball)))
-    if not MIN_BALLS <= balls <= room:
-        raise DesignError("bearing_balls", f"{balls}: allowed 0 (the default) or {MIN_BALLS} <= bearing_balls <= "
-                          f"{room} (balls of {ball:.4g} mm on a pitch circle of {2 * r_pw:.4g} mm)")
+    room = int(math.floor(2 * math.pi * r_pw / ball)) if r_pw > ball / 2 else 0  # balls touching all round
+    if design.bearing_balls:
+        if not MIN_BALLS <= design.bearing_balls <= room:
+            raise DesignError("bearing_balls", f"{design.bearing_balls}: allowed 0 (the default) or {MIN_BALLS} <= "
+                              f"bearing_balls <= {room} (balls of {ball:.4g} mm on a pitch circle of "
+                              f"{2 * r_pw:.4g} mm)")
+        balls = design.bearing_balls
+    else:
+        balls = max(MIN_BALLS, 2 * int(math.floor(math.pi * r_pw / (BALL_PITCH * ball))))
+        if balls > room:
+            key = "ball_diameter" if design.ball_diameter else "bearing_thickness"
+            raise DesignError(key, f"{getattr(design, key) or t_b:g} mm: the bearing's balls of {ball:.4g} mm do "
+                              f"not fit {MIN_BALLS} around its pitch circle of {2 * max(r_pw, 0.0):.4g} mm (the "
+                              f"flexspline's bore {2 * bore:.4g} mm less the bearing): allowed a thinner bearing or "
+                              "smaller balls")
     return balls, ball, r_pw, (t_b - ball) / 2, bore
 
 
