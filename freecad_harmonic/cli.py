@@ -439,7 +439,7 @@ def _fem_checks(result, mesh, outer, settings):
     teeth = fem_checks.tooth_checks(d, result.outline, heights, material=material)
     checks = {"rim": fem_checks.rim_check(d, result.figures["circular_spline_root_radius"], outer,
                                           material=material),
-              "tooth": teeth[0]}
+              "tooth": teeth[0], "tooth_root": dict(teeth[0]["root_stress"], height_mm=teeth[0]["height_mm"])}
     if d.body_type != "ring":
         checks["tube"] = fem_checks.tube_check(d, material=material)
     for name, c in checks.items():
@@ -447,10 +447,23 @@ def _fem_checks(result, mesh, outer, settings):
         print(f"FEM check, {name}: CalculiX {c['fem']:.4g}, closed formula {c['formula']:.4g} "
               f"({(c['formula_over_fem'] - 1) * 100:+.1f} %)")
     flank = [c["formula"] / c["fem"] for c in teeth[1:]]
+    root = [c["root_stress"]["formula"] / c["root_stress"]["fem"] for c in teeth[1:]]
     checks["tooth_flank"] = {"height_mm": [c["height_mm"] for c in teeth[1:]], "fem": [c["fem"] for c in teeth[1:]],
-                             "formula": [c["formula"] for c in teeth[1:]], "formula_over_fem": flank}
+                             "formula": [c["formula"] for c in teeth[1:]], "formula_over_fem": flank,
+                             "root_stress_formula_over_fem": root}
     print(f"FEM check, tooth over the loaded flank ({heights[1]:.3g} to {heights[-1]:.3g} mm above the root, "
-          f"{FLANK_HEIGHTS} heights): closed formula {(min(flank) - 1) * 100:+.1f} to {(max(flank) - 1) * 100:+.1f} %")
+          f"{FLANK_HEIGHTS} heights): closed formula {(min(flank) - 1) * 100:+.1f} to {(max(flank) - 1) * 100:+.1f} %; "
+          f"its root stress {(min(root) - 1) * 100:+.1f} to {(max(root) - 1) * 100:+.1f} %")
+    # the fatigue limit again with CalculiX's root stress: each pair's per newton from the
+    # flank's heights (linear between them, the nearest beyond)
+    along = np.array([c["height_mm"] for c in teeth[1:]])
+    per_newton = np.interp(mesh.pairs.height, along, [c["root_stress"]["fem"] for c in teeth[1:]])
+    fem_limit, formula_limit = mesh.fatigue_limit(per_newton), mesh.fatigue_limit()
+    checks["fatigue"] = {"fem_Nm": fem_limit / 1e3 if fem_limit is not None else None,
+                         "formula_Nm": formula_limit / 1e3 if formula_limit is not None else None}
+    if fem_limit and formula_limit:
+        print(f"FEM check, fatigue limit with CalculiX's root stress: {fem_limit / 1e3:.4g} N m (closed formula "
+              f"{formula_limit / 1e3:.4g} N m, {(formula_limit / fem_limit - 1) * 100:+.1f} %)")
     return checks
 
 

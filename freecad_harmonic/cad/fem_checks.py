@@ -21,6 +21,10 @@ core.rims): each model meshed by Gmsh and solved by CalculiX from decks written 
   root's turn and slide on the rim as an elastic layer held below, ``depth`` = the rim
   s). The mesh is graded: m / MESH_PER_MODULE near the loaded tooth, GRADE_FAR times
   coarser from GRADE_REACH m; several heights share one mesh, a CalculiX step each.
+  The same steps give the tooth-root stress: the largest principal stress per newton
+  over the loaded tooth's root (below half its height, more than ROOT_CLEAR m from the
+  load's node), against :func:`..core.ratings.root_bending` (the fatigue check's
+  cantilever, 6 cos(alpha) y_c / (b s^2)).
 
 Gmsh and CalculiX each run under a time limit (TIMEOUT s) through
 :func:`.programs.run`, killed with their children on timeout or a signal. Their
@@ -36,7 +40,7 @@ import tempfile
 
 import numpy as np
 
-from ..core import load, rims
+from ..core import load, ratings, rims
 from ..core.errors import DesignError
 from . import programs
 
@@ -83,9 +87,10 @@ def read_msh(path):
 CCX_TYPES = {9: ("CPS6", [0, 1, 2, 3, 4, 5]), 11: ("C3D10", [0, 1, 2, 3, 4, 5, 6, 7, 9, 8])}
 
 
-def write_mesh(path, nodes, elements, solid_tag, sets):
-    """The nodes and the solid elements (physical tag ``solid_tag``) as a CalculiX
-    include, with the node sets ``sets`` {name: [node ids]}."""
+def write_mesh(path, nodes, elements, solid_tag, sets, element_sets=None):
+    """The nodes and the solid elements (physical tag ``solid_tag``, numbered 1, 2, ...
+    in their order) as a CalculiX include, with the node sets ``sets`` {name: [node
+    ids]} and the element sets ``element_sets`` {name: [element numbers]}."""
     with open(path, "w") as f:
         f.write("*NODE, NSET=NALL\n")
         for k, (x, y, z) in nodes.items():
@@ -103,10 +108,11 @@ def write_mesh(path, nodes, elements, solid_tag, sets):
                 if kind == 9 and _signed_area(nodes, ids) < 0:  # a clockwise triangle: turn it
                     ids = [ids[i] for i in (0, 2, 1, 5, 4, 3)]
                 f.write(f"{number}, " + ", ".join(str(ids[i]) for i in order) + "\n")
-        for name, ids in sets.items():
-            f.write(f"*NSET, NSET={name}\n")
-            for i in range(0, len(ids), 12):
-                f.write(", ".join(str(v) for v in ids[i:i + 12]) + "\n")
+        for keyword, groups in (("NSET", sets), ("ELSET", element_sets or {})):
+            for name, ids in groups.items():
+                f.write(f"*{keyword}, {keyword}={name}\n")
+                for i in range(0, len(ids), 12):
+                    f.write(", ".join(str(v) for v in ids[i:i + 12]) + "\n")
     return number
 
 
@@ -312,6 +318,34 @@ def tooth_check(design, outline, height=None, workdir=None, material=STEEL):
     return tooth_checks(design, o, [height], workdir, material)[0]
 
 
+#: the root stress is read this far (x m) and more from the load's node (a point load's
+#: stress is singular at it)
+ROOT_CLEAR = 0.3
+
+
+def read_stresses(path):
+    """[{element: [(sxx, syy, sxy), ...]}, ...]: each EL PRINT block of stresses of a
+    CalculiX .dat file, in order (one per step), every integration point."""
+    out, inside = [], False
+    with open(path) as f:
+        for line in f:
+            if "stresses (elem" in line:
+                out.append({})
+                inside = True
+                continue
+            if "displacements" in line:
+                inside = False
+                continue
+            parts = line.split()
+            if inside and len(parts) == 8:
+                try:
+                    v = [float(x) for x in parts[2:]]
+                except ValueError:
+                    continue
+                out[-1].setdefault(int(parts[0]), []).append((v[0], v[1], v[3]))
+    return out
+
+
 def tooth_checks(design, outline, heights, workdir=None, material=STEEL):
     """:func:`tooth_check` at each of ``heights`` (mm above the root): one mesh, one
     CalculiX step a height. The row holds the loaded tooth and :data:`TOOTH_SIDES` or
@@ -353,6 +387,12 @@ def tooth_checks(design, outline, heights, workdir=None, material=STEEL):
         nodes, elements = _mesh(wd, "\n".join(geo))
         ids = np.array(list(nodes))
         xyz = np.array(list(nodes.values()))[:, :2]
+        # the loaded tooth's root: element centres within its span, below half its height
+        solid = [ids_ for kind, tag, ids_ in elements if tag == 3 and kind in CCX_TYPES]
+        centres = np.array([np.mean([nodes[i][:2] for i in ids_[:3]], axis=0) for ids_ in solid])
+        half_span = (o[:, 0].max() - o[:, 0].min()) / 2
+        zone = ((np.abs(centres[:, 0] - axis) < half_span) & (centres[:, 1] < root + 0.5 * (o[:, 1].max() - root))
+                & (centres[:, 1] > root - design.rim / 2))
         cases, steps = [], []
         for height, (point, normal, _, _) in zip(heights, contacts):
             off = np.hypot(*(xyz - point).T)
@@ -360,21 +400,35 @@ def tooth_checks(design, outline, heights, workdir=None, material=STEEL):
             probe = int(ids[np.argmin(np.hypot(xyz[:, 0] - axis, xyz[:, 1] - point[1]))])
             load_ = -force * normal  # pressed into the tooth
             steps.append(f"*STEP\n*STATIC\n*CLOAD, OP=NEW\n{node}, 1, {_num(load_[0])}\n{node}, 2, {_num(load_[1])}\n"
-                         "*NODE PRINT, NSET=PROBE\nU\n*END STEP\n")
-            cases.append((height, normal, probe, float(off.min())))
-        write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3,
-                   {"HELD": nodes_on(elements, 1), "PROBE": sorted({c[2] for c in cases})})
+                         "*NODE PRINT, NSET=PROBE\nU\n*EL PRINT, ELSET=ROOT\nS\n*END STEP\n")
+            clear = zone & (np.hypot(*(centres - point).T) > ROOT_CLEAR * design.module)
+            cases.append((height, normal, probe, float(off.min()), set((np.flatnonzero(clear) + 1).tolist())))
+        sets = {"HELD": nodes_on(elements, 1), "PROBE": sorted({c[2] for c in cases})}
+        write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3, sets,
+                   {"ROOT": (np.flatnonzero(zone) + 1).tolist()})
         deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
                 + f"*SOLID SECTION, ELSET=SOLID, MATERIAL=STEEL\n{_num(design.face_width)}\n"
                 "*BOUNDARY\nHELD, 1, 2\n" + "".join(steps))
-        blocks = read_steps(_run_ccx(wd, deck))
+        dat = _run_ccx(wd, deck)
+        blocks, stresses = read_steps(dat), read_stresses(dat)
     alphas = np.arccos(np.minimum(1.0, [abs(c[1][0]) for c in cases]))
-    formulas = load.tooth_compliance(design, np.array(heights, dtype=float), alphas, o, material=material,
-                                     depth=design.rim)
+    heights = np.array(heights, dtype=float)
+    formulas = load.tooth_compliance(design, heights, alphas, o, material=material, depth=design.rim)
+    bending = ratings.root_bending(design, alphas, heights, design.face_width)
     return [{"fem": -float(np.dot(u[probe][:2], normal)) / force, "formula": float(formula),
              "height_mm": float(height), "alpha_deg": math.degrees(alpha), "elements": len(elements),
-             "load_node_off_mm": miss, "teeth": 2 * sides + 1}
-            for (height, normal, probe, miss), u, alpha, formula in zip(cases, blocks, alphas, formulas)]
+             "load_node_off_mm": miss, "teeth": 2 * sides + 1,
+             "root_stress": {"fem": _largest_principal(sigma, clear) / force, "formula": float(bend)}}
+            for (height, normal, probe, miss, clear), u, sigma, alpha, formula, bend
+            in zip(cases, blocks, stresses, alphas, formulas, bending)]
+
+
+def _largest_principal(stresses, elements):
+    """The largest principal stress (MPa) over the integration points of ``elements``
+    (plane stress: (sxx + syy) / 2 + sqrt(((sxx - syy) / 2)^2 + sxy^2))."""
+    rows = np.array([v for k, points in stresses.items() if k in elements for v in points])
+    sxx, syy, sxy = rows.T
+    return float(np.max((sxx + syy) / 2 + np.sqrt(((sxx - syy) / 2) ** 2 + sxy ** 2)))
 
 
 def _folder(workdir):

@@ -33,7 +33,11 @@ the contact height) once per pass through the mesh. With sigma_max = sigma_wg(ma
 sigma_min = sigma_wg(minor): amplitude (sigma_max - sigma_min) / 2, mean (sigma_max +
 sigma_min) / 2 combined by von Mises with the tube's shear tau = T / (2 pi r_m^2 t) of
 a cup or hat (the rim's for a ring), and Goodman's factor n = 1 / (sigma_a / sigma_f +
-sigma_m / sigma_u) (:func:`.stress.goodman`, the stress settings' material).
+sigma_m / sigma_u) (:func:`.stress.goodman`, the stress settings' material). The
+cantilever's sigma_t is not within 10 % of the project's CalculiX tooth model (-25 % on
+the default double arc, +48 % on the S-tooth): ``load --fem-check`` gives the fatigue
+limit again with CalculiX's root stress per newton at every pair
+(:meth:`Mesh.fatigue_limit` with ``per_newton``).
 
 Rated torque: the largest torque that keeps every limit,
 
@@ -138,13 +142,13 @@ class Mesh:
         """The largest Hertz pressure (MPa)."""
         return float(contact_pressure(self.design, self.pairs, self.solve(torque)[1], self.material).max())
 
-    def root_stress(self, torque):
-        """The largest tooth-root bending stress of a loaded tooth (MPa)."""
-        d = self.design
+    def root_stress(self, torque, per_newton=None):
+        """The largest tooth-root bending stress of a loaded tooth (MPa); ``per_newton``
+        each pair's root stress per newton (MPa/N; default :func:`root_bending`)."""
         forces = self.solve(torque)[1]
-        s = np.pi * d.module / 2
-        y = np.maximum(self.pairs.height, 0.05 * d.module)
-        return float(np.max(6 * forces * np.cos(self.pairs.alpha) * y / (self.pairs.width * s ** 2), initial=0.0))
+        if per_newton is None:
+            per_newton = root_bending(self.design, self.pairs.alpha, self.pairs.height, self.pairs.width)
+        return float(np.max(forces * per_newton, initial=0.0))
 
     def shear(self, torque):
         """The wall's shear stress tau = T / (2 pi r_m^2 t) (MPa), t the tube wall of a
@@ -153,9 +157,10 @@ class Mesh:
         t = d.wall if d.body_type != "ring" else d.rim
         return torque / (2 * math.pi * d.r_m ** 2 * t)
 
-    def fatigue(self, torque):
-        """Goodman's factor at the tooth root under torque (module docstring)."""
-        high = self.sigma_major + self.root_stress(torque)
+    def fatigue(self, torque, per_newton=None):
+        """Goodman's factor at the tooth root under torque (module docstring);
+        ``per_newton`` as in :meth:`root_stress`."""
+        high = self.sigma_major + self.root_stress(torque, per_newton)
         amplitude = abs(high - self.sigma_minor) / 2
         mean = (high + self.sigma_minor) / 2
         mean = math.copysign(math.sqrt(mean ** 2 + 3 * self.shear(torque) ** 2), mean or 1.0)
@@ -178,12 +183,17 @@ class Mesh:
         ratchet = self.ratcheting_torque()
         out = {"ratcheting": ratchet / SAFETY["ratcheting"] if ratchet else None,
                "buckling": self.buckling / SAFETY["buckling"] if self.buckling else None,
-               "fatigue": _first(lambda t: self.fatigue(t) < SAFETY["fatigue"])}
+               "fatigue": self.fatigue_limit()}
         if "contact" not in self.unchecked():
             out["contact"] = _first(lambda t: self.pressure(t) > CONTACT_LIMIT)
         if self.bearing is not None:
             out["bearing"] = self.bearing_torque()
         return out, ratchet
+
+    def fatigue_limit(self, per_newton=None):
+        """The torque (N mm) at which Goodman's factor falls to SAFETY["fatigue"]
+        (``per_newton`` as in :meth:`root_stress`), or None."""
+        return _first(lambda t: self.fatigue(t, per_newton) < SAFETY["fatigue"])
 
     def bearing_torque(self):
         """The largest torque (N mm) at which the bearing's balls keep their static limit."""
@@ -213,6 +223,15 @@ class Mesh:
             return {"rated_torque": None, "limited_by": None, **common}
         name = min(found, key=found.get)
         return {"rated_torque": found[name], "limited_by": name, **common}
+
+
+def root_bending(design, alpha, height, width):
+    """sigma_t / F (MPa/N): the tooth-root bending stress per newton of a pair force at
+    pressure angle alpha (rad) and ``height`` above the root (mm), face width ``width``
+    (mm): 6 cos(alpha) y_c / (b s^2), s = pi m / 2, y_c at least 0.05 m (module docstring)."""
+    s = np.pi * design.module / 2
+    y = np.maximum(np.asarray(height, dtype=float), 0.05 * design.module)
+    return 6 * np.cos(alpha) * y / (np.asarray(width, dtype=float) * s ** 2)
 
 
 def _first(broken):

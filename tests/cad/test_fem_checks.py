@@ -79,10 +79,16 @@ def test_the_tooth_model_is_converged(default, monkeypatch):
     change its figure by a few per cent at most (so the 10 % above is the formula's)."""
     o = default.outline
     heights = [s * np.ptp(o[:, 1]) for s in (0.5, 0.9)]
-    base = [c["fem"] for c in fem_checks.tooth_checks(default.design, o, heights)]
+    first = fem_checks.tooth_checks(default.design, o, heights)
+    base = [c["fem"] for c in first]
     monkeypatch.setattr(fem_checks, "MESH_PER_MODULE", 2 * fem_checks.MESH_PER_MODULE)
-    fine = [c["fem"] for c in fem_checks.tooth_checks(default.design, o, heights)]
+    again = fem_checks.tooth_checks(default.design, o, heights)
+    fine = [c["fem"] for c in again]
     monkeypatch.undo()
+    # the root stress too: converged, and larger for the longer lever
+    for c, f in zip(first, again):
+        assert f["root_stress"]["fem"] / c["root_stress"]["fem"] == pytest.approx(1.0, abs=0.05)
+    assert first[1]["root_stress"]["fem"] > 1.2 * first[0]["root_stress"]["fem"]
     monkeypatch.setattr(fem_checks, "TOOTH_SIDES", 2 * fem_checks.TOOTH_SIDES)
     wide = fem_checks.tooth_checks(default.design, o, heights)
     assert wide[0]["teeth"] == 2 * fem_checks.TOOTH_SIDES + 1
@@ -115,9 +121,14 @@ def test_the_load_command_runs_the_checks(tmp_path):
                            "--out", str(out)], cwd=root, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     checks = json.loads((out / "report.json").read_text())["fem_checks"]
-    assert set(checks) == {"rim", "tube", "tooth", "tooth_flank"}
+    assert set(checks) == {"rim", "tube", "tooth", "tooth_root", "tooth_flank", "fatigue"}
     for name in ("rim", "tube", "tooth"):
         assert checks[name]["formula"] / checks[name]["fem"] == pytest.approx(1.0, abs=0.10), name
+    # the root stress's closed form is the fatigue check's cantilever: docs/load.md gives its
+    # error on the default (-25 %), and the fatigue limit moves with it the other way
+    root = checks["tooth_root"]
+    assert 0.6 < root["formula"] / root["fem"] < 0.9
+    assert 1.1 < checks["fatigue"]["formula_Nm"] / checks["fatigue"]["fem_Nm"] < 1.6
     flank = checks["tooth_flank"]
     assert len(flank["fem"]) == 5 and np.allclose(flank["formula_over_fem"], 1.0, atol=0.10)
     assert np.allclose(np.array(flank["formula"]) / flank["fem"], flank["formula_over_fem"], rtol=1e-12)
