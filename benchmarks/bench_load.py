@@ -21,22 +21,6 @@ def median_time(fn, runs):
     return median_ms(fn, runs) / 1e3
 
 
-def _energy_minimum(held, load_n):
-    """The ball loads of one position as the minimum of the complementary energy
-    (scipy's L-BFGS-B): the method core.bearing measured its Newton solve against."""
-    from scipy.optimize import minimize
-    flex, unit = bearing._influence(held, 0.0)
-    scale = load_n / held.balls
-
-    def energy(x):
-        q = np.maximum(x, 0.0) * scale
-        fq = flex @ q
-        return (0.5 * q @ fq - load_n * unit @ q + 0.6 * held.contact * np.sum(q ** (5 / 3)),
-                (fq - load_n * unit + held.contact * q ** (2 / 3)) * scale)
-    return minimize(energy, np.ones(held.balls), jac=True, method="L-BFGS-B", bounds=[(0.0, None)] * held.balls,
-                    options={"ftol": 1e-16, "gtol": 1e-14, "maxiter": 20000}).x * scale
-
-
 def main():
     r = run_design(Design())
     d, curves = r.design, coning.working_curves(r)
@@ -51,7 +35,7 @@ def main():
     held = bearing.of(d)
     print(f"bearing's give at W = 400 N (ball loads by Newton's method, both ball positions): "
           f"{median_ms(lambda: bearing.give(held, 400.0), 21):.2f} ms; the same ball loads by L-BFGS-B on the "
-          f"complementary energy: {median_ms(lambda: _energy_minimum(held, 400.0), 5):.1f} ms a position")
+          f"complementary energy: {median_ms(lambda: bearing.ball_loads_by_energy(held, 400.0), 5):.1f} ms a position")
     root = r.figures["circular_spline_root_radius"]
     print(f"the rim's annulus series (default): {median_ms(lambda: rims.radial_compliance(d, root), 21):.2f} ms")
     dense = np.linspace(-0.3, 0.3, 10001)

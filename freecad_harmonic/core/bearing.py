@@ -75,7 +75,7 @@ import math
 from collections import namedtuple
 
 import numpy as np
-from scipy.optimize import brentq
+from scipy.optimize import brentq, minimize
 from scipy.special import ellipe, ellipk
 
 from .errors import DesignError
@@ -248,6 +248,24 @@ def ball_loads(bearing, load, offset=0.0):
             t /= 2
         u, r, q = u - t * step, trial, q_trial
     raise ArithmeticError(f"the bearing's ball loads did not converge in {NEWTON_STEPS} Newton steps")
+
+
+def ball_loads_by_energy(bearing, load, offset=0.0):
+    """Q (N): the ball loads of :func:`ball_loads` by a second method, the minimum of
+    the complementary energy Q.G.Q / 2 - W Q.g + 3/5 C sum Q^(5/3) over Q >= 0 (scipy's
+    L-BFGS-B, the unknowns in units of W / Z_b). Slower; kept for the tests and the
+    benchmark that measure Newton's method against it."""
+    flex, unit = _influence(bearing, offset)
+    scale = load / bearing.balls
+
+    def energy(x):
+        q = np.maximum(x, 0.0) * scale
+        fq = flex @ q
+        return (0.5 * q @ fq - load * unit @ q + 0.6 * bearing.contact * np.sum(q ** (5 / 3)),
+                (fq - load * unit + bearing.contact * q ** (2 / 3)) * scale)
+    found = minimize(energy, np.ones(bearing.balls), jac=True, method="L-BFGS-B",
+                     bounds=[(0.0, None)] * bearing.balls, options={"ftol": 1e-16, "gtol": 1e-14, "maxiter": 20000})
+    return np.maximum(found.x, 0.0) * scale
 
 
 def give(bearing, load):

@@ -114,22 +114,12 @@ def test_the_ball_loads_keep_their_contact_conditions():
 
 def test_the_ball_loads_minimise_the_complementary_energy():
     """A second method: the ball loads that minimise Q.G.Q / 2 - W Q.g + 3/5 C sum Q^(5/3)
-    over Q >= 0 (scipy's L-BFGS-B) are Newton's, to 1e-5 of the largest."""
-    from scipy.optimize import minimize
+    over Q >= 0 (scipy's L-BFGS-B) are Newton's, to 1e-4 of the largest."""
     held = bearing.of(Design(module=0.5, z_flex=120, z_circular=122))
-    flex, unit = bearing._influence(held, 0.0)
     for load in (20.0, 2000.0):
-        scale = load / held.balls
-
-        def energy(x):
-            q = np.maximum(x, 0.0) * scale
-            fq = flex @ q
-            return (0.5 * q @ fq - load * unit @ q + 0.6 * held.contact * np.sum(q ** (5 / 3)),
-                    (fq - load * unit + held.contact * q ** (2 / 3)) * scale)
-        found = minimize(energy, np.ones(held.balls), jac=True, method="L-BFGS-B",
-                         bounds=[(0.0, None)] * held.balls, options={"ftol": 1e-16, "gtol": 1e-14, "maxiter": 20000})
-        q = bearing.ball_loads(held, load)[0]
-        assert np.abs(found.x * scale - q).max() < 1e-4 * q.max()
+        for offset in (0.0, math.pi / held.balls):
+            q = bearing.ball_loads(held, load, offset)[0]
+            assert np.abs(bearing.ball_loads_by_energy(held, load, offset) - q).max() < 1e-4 * q.max()
 
 
 def test_a_ring_that_only_stretches_shares_the_load_evenly():
