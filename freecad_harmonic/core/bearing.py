@@ -213,9 +213,9 @@ def ball_loads(bearing, load, offset=0.0):
     Solved for the displacements: with Q(u) = (max(u, 0) / C)^(3/2) the conditions of
     the module docstring are the one equation R(u) = u + G Q(u) - W g = 0, smooth
     (dQ/du = 3/2 u^(1/2) / C^(3/2) vanishes at contact), whose Jacobian I + G diag(dQ/du)
-    Newton's method takes to the root, halving a step that does not shrink |R|. It is
-    the minimum of the complementary energy (a second method in the tests) in a tenth of
-    the time, to the last digit."""
+    Newton's method takes to the root, halving a step that does not shrink |R|. Its
+    loads are those of the complementary energy's minimum (:func:`ball_loads_by_energy`,
+    tested to 1e-4 of the largest), in a twelfth of the time (benchmarks/bench_load.py)."""
     z = bearing.balls
     flex, unit_push = _influence(bearing, offset)
     push = load * unit_push
