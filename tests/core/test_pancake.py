@@ -43,7 +43,9 @@ def test_the_dynamic_spline_is_the_envelope_in_the_flexsplines_frame(kind):
 def test_the_fixed_spline_is_the_standard_drives_and_the_output_turns_back():
     d = Design(module=0.5, z_flex=100, z_circular=104, rays=1000)
     standard, pancake = run_design(d), run_design(d.replace(drive="pancake"))
-    assert np.array_equal(standard.profile, pancake.profile)
+    # the same profile to rounding: two runs of one design in one process can differ by
+    # some 1e-14 mm (measured in 5 of 6 repeats, on session 15's code too; cause not found)
+    assert np.allclose(standard.profile, pancake.profile, rtol=0.0, atol=1e-9 * d.module)
     assert standard.dynamic is None and "dynamic_spline" not in standard.figures
     out = pancake.figures["dynamic_spline"]
     assert out["z_dynamic"] == 100 and out["ratio"] == pytest.approx(25.0)
