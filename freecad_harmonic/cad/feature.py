@@ -310,8 +310,9 @@ class HarmonicDrive:
             bodydims.check(d, **body_dimensions(obj)._asdict())
             if d.wave_generator not in ROLLING:
                 bodies.bearing_thickness(self.body_design(obj, result))
-            if any(k in BALL_KEYS for k in self.load_changes(obj, result)):
-                d.replace(**self.load_changes(obj, result))  # refuses balls that do not fit
+            changes = self.load_changes(obj, result)
+            if any(k in BALL_KEYS for k in changes):
+                d.replace(**changes)  # refuses balls that do not fit
         except DesignError as exc:
             return self.refuse(obj, str(exc))
         note = update_sketch(obj, result)

@@ -136,11 +136,6 @@ def geometry(design):
     return balls, ball, r_pw, (t_b - ball) / 2, bore
 
 
-def hertz_constant(kx, ky, material=STEEL):
-    """C (mm / N^(2/3)) of a point contact, delta = C Q^(2/3) (:func:`hertz`)."""
-    return hertz(kx, ky, material)[0]
-
-
 def hertz(kx, ky, material=STEEL):
     """(C, P): a point contact's approach delta = C Q^(2/3) (mm) and its largest
     pressure p0 = 3 Q / (2 pi a b) = P Q^(1/3) (MPa), Q in N; kx, ky (1/mm) the
@@ -153,16 +148,13 @@ def hertz(kx, ky, material=STEEL):
     if a_half <= 0:
         raise ValueError("a point contact needs both relative curvatures > 0")
     ratio = b_half / a_half
-    if ratio - 1 < 1e-12:
-        m = 0.0
+    if ratio - 1 < 1e-12:  # a circle: e = 0, (K - E) / e^2 -> pi / 4
+        m, k_int, share = 0.0, math.pi / 2, math.pi / 4
     else:
         def excess(m):
             k, e = ellipk(m), ellipe(m)
             return (e / (1 - m) - k) / (k - e) - ratio
         m = brentq(excess, 1e-14, 1 - 1e-16, xtol=1e-16, rtol=1e-14)
-    if m == 0.0:  # a circle: (K - E) / e^2 -> pi / 4
-        k_int, share = math.pi / 2, math.pi / 4
-    else:
         k_int = float(ellipk(m))
         share = (k_int - float(ellipe(m))) / m
     a = (3 * share / (2 * math.pi * a_half * e_star)) ** (1 / 3)  # at Q = 1 N

@@ -104,6 +104,7 @@ class Mesh:
         self.depth = meshing_depth
         self.c_r = rims.radial_compliance(design, r_root, outer_diameter, self.material[0])
         self.bearing = bearing.for_design(design, self.material[0])
+        self._ratcheting_load = None
         y = design.e - design.neutral.root_depth  # the tooth root outside the neutral layer
         bend = self.settings.youngs_modulus * y * curvature_change(design, np.array([0.0, np.pi / 2]))
         self.sigma_major, self.sigma_minor = float(bend[0]), float(bend[1])
@@ -129,7 +130,13 @@ class Mesh:
         return sum(self.gives(self.radial(torque)))
 
     def ratcheting_load(self):
-        """W* (N): the radial load at which the two gives reach the meshing depth."""
+        """W* (N): the radial load at which the two gives reach the meshing depth
+        (found once a mesh: the rating and the report both ask)."""
+        if self._ratcheting_load is None:
+            self._ratcheting_load = self._solve_ratcheting_load()
+        return self._ratcheting_load
+
+    def _solve_ratcheting_load(self):
         if not self.c_r < math.inf:
             return 0.0
         rigid = self.depth / self.c_r  # W* of a rigid bearing

@@ -20,7 +20,7 @@ def test_a_sphere_on_a_flat_is_hertz():
     """delta = (9 Q^2 / (16 E*^2 R))^(1/3) for a sphere of radius R on a flat."""
     for radius in (0.5, 3.0, 40.0):
         expected = (9 / (16 * E_STAR ** 2 * radius)) ** (1 / 3)
-        assert bearing.hertz_constant(1 / radius, 1 / radius) == pytest.approx(expected, rel=1e-9)
+        assert bearing.hertz(1 / radius, 1 / radius)[0] == pytest.approx(expected, rel=1e-9)
 
 
 def test_a_spheres_pressure_is_hertz():
@@ -81,7 +81,7 @@ def test_the_point_contact_against_a_brute_force_contact_solver(ratio, radius):
     """For any curvature ratio (a bearing's ball in its groove is about 26), the load at
     the approach Hertz gives, solved again on a grid of pressure cells, is Hertz's to 3 %."""
     kx, ky = 1 / radius, ratio / radius
-    c = bearing.hertz_constant(kx, ky)
+    c = bearing.hertz(kx, ky)[0]
     load = 10.0
     delta = c * load ** (2 / 3)
     assert _brute_force(kx, ky, delta) == pytest.approx(load, rel=0.03)
