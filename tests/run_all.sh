@@ -9,7 +9,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=${FH_TRIXIE_ROOT:-/var/cache/freecad-harmonic/trixie}
 [ $# -gt 0 ] || set -- tests  # or the tests named: bash tests/run_all.sh tests/core/test_arcs.py
-PYTEST=(-m pytest -q -rs -p no:cacheprovider --durations=15 "$@")
+PYTEST=(-m pytest -q -rfEs -p no:cacheprovider --durations=15 "$@")
 start=$(date +%s)
 minutes() { awk -v s="$1" 'BEGIN { printf "%.1f min", s / 60 }'; }
 
@@ -26,8 +26,9 @@ if [ -f "$ROOT/.freecad-harmonic-ready" ]; then
 fi
 
 echo "== host: Debian 12, FreeCAD 0.20 =="
-/usr/bin/python3 "${PYTEST[@]}"
-host_rc=$?
+host_log=$(mktemp)
+/usr/bin/python3 "${PYTEST[@]}" 2>&1 | tee "$host_log"
+host_rc=${PIPESTATUS[0]}
 host_time=$(( $(date +%s) - start ))
 echo "== host: exit $host_rc after $(minutes $host_time) =="
 
@@ -41,5 +42,9 @@ if [ -n "${chroot_pid:-}" ]; then
 else
   echo "FreeCAD 1.0 chroot missing at $ROOT: run bash .ci/trixie-chroot.sh (as root) to add that run"
 fi
+# the host's verdict again at the end, where a log cut to its tail still shows it
+echo "== host's summary (exit $host_rc) =="
+grep -E '^(FAILED|ERROR) |^[0-9]+ (passed|failed)|^=+ .*(passed|failed|error)' "$host_log" | tail -40
+rm -f "$host_log"
 echo "== whole suite: $(minutes $(( $(date +%s) - start ))) =="
 [ "$host_rc" = 0 ] && { [ "$chroot_rc" = 0 ] || [ "$chroot_rc" = skipped ]; }
