@@ -136,27 +136,48 @@ def geometry(design):
     return balls, ball, r_pw, (t_b - ball) / 2, bore
 
 
+#: below this m = e^2 the elliptic integrals' differences come from their series (K - E
+#: and E / (1 - m) - K are both of order m: from scipy's K and E they would lose
+#: eps / m of their value, all of it at m = 1e-14)
+SERIES_BELOW = 0.5
+#: K = pi/2 (1 + m S_K(m)), E = pi/2 (1 - m S_E(m)): S_K = sum_{n>=1} c_n m^(n-1),
+#: S_E = sum_{n>=1} c_n / (2n - 1) m^(n-1), c_n = (binom(2n, n) / 4^n)^2 (Abramowitz and
+#: Stegun 17.3.11-12); 64 terms reach 1e-17 for m < 0.5
+_C = np.array([(math.comb(2 * n, n) / 4.0 ** n) ** 2 for n in range(1, 65)])
+_S_K, _S_E = _C[::-1], (_C / (2 * np.arange(1, 65) - 1))[::-1]
+
+
+def elliptic_terms(m):
+    """(K, (K - E) / m, (E / (1 - m) - K) / (K - E)) of the parameter m = e^2 in [0, 1),
+    each without cancellation: from the series of :data:`_C` below SERIES_BELOW (at m = 0:
+    pi/2, pi/4, 1), from scipy's ellipk and ellipe above it. The last is B / A of a
+    contact ellipse of eccentricity e (module docstring); in the series' terms it is
+    (1 - S_E - (1 - m) S_K) / ((1 - m) (S_K + S_E))."""
+    if m < SERIES_BELOW:
+        s_k, s_e = float(np.polyval(_S_K, m)), float(np.polyval(_S_E, m))
+        return (math.pi / 2 * (1 + m * s_k), math.pi / 2 * (s_k + s_e),
+                (1 - s_e - (1 - m) * s_k) / ((1 - m) * (s_k + s_e)))
+    k, e = float(ellipk(m)), float(ellipe(m))
+    return k, (k - e) / m, (e / (1 - m) - k) / (k - e)
+
+
 def hertz(kx, ky, material=STEEL):
     """(C, P): a point contact's approach delta = C Q^(2/3) (mm) and its largest
     pressure p0 = 3 Q / (2 pi a b) = P Q^(1/3) (MPa), Q in N; kx, ky (1/mm) the
     relative curvatures along the two principal directions (each the sum of both
     bodies' curvatures, convex > 0; 2A and 2B of the module docstring), both bodies of
-    ``material`` (E N/mm^2, nu)."""
+    ``material`` (E N/mm^2, nu). Any ratio of them: e from B / A by Brent's method on
+    :func:`elliptic_terms` (e = 0 for a circle)."""
     e_mod, nu = material
     e_star = e_mod / (2 * (1 - nu ** 2))
     a_half, b_half = sorted((kx / 2, ky / 2))  # A <= B
     if a_half <= 0:
         raise ValueError("a point contact needs both relative curvatures > 0")
     ratio = b_half / a_half
-    if ratio - 1 < 1e-12:  # a circle: e = 0, (K - E) / e^2 -> pi / 4
-        m, k_int, share = 0.0, math.pi / 2, math.pi / 4
-    else:
-        def excess(m):
-            k, e = ellipk(m), ellipe(m)
-            return (e / (1 - m) - k) / (k - e) - ratio
-        m = brentq(excess, 1e-14, 1 - 1e-16, xtol=1e-16, rtol=1e-14)
-        k_int = float(ellipk(m))
-        share = (k_int - float(ellipe(m))) / m
+    m = 0.0
+    if ratio > 1:
+        m = brentq(lambda m: elliptic_terms(m)[2] - ratio, 0.0, 1 - 1e-16, xtol=1e-300, rtol=1e-14)
+    k_int, share, _ = elliptic_terms(m)
     a = (3 * share / (2 * math.pi * a_half * e_star)) ** (1 / 3)  # at Q = 1 N
     return a_half * a ** 2 * k_int / share, 3 / (2 * math.pi * a * a * math.sqrt(1 - m))
 

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 from freecad_harmonic.core import bearing, ratings
 from freecad_harmonic.core.design import Design
@@ -77,14 +77,42 @@ def _brute_force(kx, ky, delta, cells=16):
 
 @settings(max_examples=4, deadline=None)
 @given(ratio=st.floats(1.0, 30.0), radius=st.floats(0.3, 30.0))
+@example(ratio=1.0000000001, radius=1.0)  # nearly a circle: e^2 of 1e-10
+@example(ratio=1.0001, radius=30.0)
 def test_the_point_contact_against_a_brute_force_contact_solver(ratio, radius):
     """For any curvature ratio (a bearing's ball in its groove is about 26), the load at
-    the approach Hertz gives, solved again on a grid of pressure cells, is Hertz's to 3 %."""
+    the approach Hertz gives, solved again on a grid of pressure cells, is Hertz's to 1 %
+    (the grid's own error, measured over ratios 1 to 30: under 0.06 %)."""
     kx, ky = 1 / radius, ratio / radius
     c = bearing.hertz(kx, ky)[0]
     load = 10.0
     delta = c * load ** (2 / 3)
-    assert _brute_force(kx, ky, delta) == pytest.approx(load, rel=0.03)
+    assert _brute_force(kx, ky, delta) == pytest.approx(load, rel=0.01)
+
+
+def test_the_elliptic_series_are_scipys_integrals():
+    """Below m = 0.5 the contact's K, (K - E) / m and B / A come from series; where
+    scipy's K and E lose little to cancellation (m from 1e-3 up) they agree to 1e-11, and
+    at the series' end the two ways agree to 1e-14."""
+    from scipy.special import ellipe, ellipk
+    for m in (1e-3, 0.01, 0.1, 0.3, 0.49999, bearing.SERIES_BELOW * (1 - 1e-15)):
+        k, e = float(ellipk(m)), float(ellipe(m))
+        expected = (k, (k - e) / m, (e / (1 - m) - k) / (k - e))
+        assert bearing.elliptic_terms(m) == pytest.approx(expected, rel=1e-11 if m < 0.4 else 1e-14)
+
+
+def test_a_nearly_circular_contact_is_the_spheres():
+    """As the curvature ratio B / A falls to 1 the approach constant C rises steadily to
+    the sphere's (the circle's e = 0): never below it, and within (B / A - 1) / 2 of it
+    (the first-order growth measured from 1.01: 0.17 (B / A - 1)); no ratio just above 1
+    is refused (Brent's bracket once failed at 1.0001, where scipy's K - E was noise)."""
+    sphere = bearing.hertz(1.0, 1.0)[0]
+    last = sphere
+    for k in range(14, 0, -1):
+        ratio = 1 + 10.0 ** -k
+        c = bearing.hertz(1.0, ratio)[0]
+        assert last * (1 - 1e-12) <= c <= sphere * (1 + (ratio - 1) / 2)
+        last = c
 
 
 def test_the_ring_is_roarks_thin_ring():
