@@ -5,7 +5,7 @@
 set -euo pipefail
 ROOT=${FH_TRIXIE_ROOT:-/var/cache/freecad-harmonic/trixie}
 # what the tests need inside the chroot (gmsh and ccx for the flexspline stress analysis)
-PKGS="freecad xvfb xauth git gmsh libarpack2t64 freecad-python3 python3-scipy python3-pytest python3-hypothesis python3-matplotlib python3-shapely python3-ezdxf python3-dask python3-distributed"
+PKGS="freecad xvfb xauth git gmsh libarpack2t64 freecad-python3 python3-scipy python3-pytest python3-hypothesis python3-matplotlib python3-shapely python3-ezdxf python3-dask python3-distributed python3-threadpoolctl"
 
 # Debian 13 dropped CalculiX (calculix-ccx and libspooles2.2 are not in trixie). The
 # chroot carries Debian 12's ccx 2.20 in /opt/calculix, fetched by the host's apt

@@ -5,6 +5,11 @@ Layers: :mod:`freecad_harmonic.core` (numpy/scipy, no FreeCAD),
 (FreeCAD shapes and the feature, headless), and the GUI layer (loaded only with
 the GUI).
 """
+from .threads import single_threaded
+
+#: how the BLAS was held to one thread (:mod:`.threads`), before numpy is imported
+BLAS_THREADS = single_threaded()
+
 from .core.version import VERSION as __version__  # noqa: E402,F401
 
 #: functions called with every new Harmonic Drive object; the GUI start-up

@@ -1,11 +1,14 @@
-"""Shared test set-up: the repository on sys.path; FreeCAD found where Debian puts it."""
+"""Shared test set-up: the repository on sys.path, the package imported before any
+test module imports numpy (so that its BLAS runs on one thread, as the command line's
+does: freecad_harmonic.threads); FreeCAD found where Debian puts it."""
 import os
 import sys
 
-import pytest
-
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
+
+import freecad_harmonic  # noqa: E402,F401  (before numpy)
+import pytest  # noqa: E402
 for lib in ("/usr/lib/freecad-python3/lib", "/usr/lib/freecad/lib"):
     if os.path.isdir(lib) and lib not in sys.path:
         sys.path.append(lib)
