@@ -14,7 +14,8 @@ smallest c of its vertices (the left flank: the outline from its start to the ti
 the right flank from the tip on). The tooth's smallest clearance is min over phi of
 both, sampled at the design's steps and refined around the worst samples by a bounded
 minimisation in continuous phi. A tooth at phi is in contact on a flank when
-c(phi) <= fit_tolerance (within the band the flanks are fitted in); the share of the
+c(phi) - backlash <= fit_tolerance (within the band the flanks are fitted in, once
+the design's backlash is taken up); the share of the
 half turn that is in contact gives the tooth pairs in contact, 2 Z_F width / 360 deg.
 """
 from collections import namedtuple
@@ -168,7 +169,7 @@ def sweep(design, outline, curves, steps=None, refine=True, corners=None):
     theta = float(smallest(full, outline, wg, at, where=True)[1][0])
     found_pairs, ranges = {}, {}
     for name, c in (("left", left), ("right", right)):
-        touch = c <= design.fit_tol
+        touch = c - design.backlash <= design.fit_tol
         found_pairs[name] = pairs(design, phi, touch)
         ranges[name] = ([float(np.degrees(phi[touch].min())), float(np.degrees(phi[touch].max()))]
                         if touch.any() else [None, None])

@@ -122,8 +122,8 @@ PARAMS = [
           "pairs are judged against (0: ISO 1328-1 f_f_alpha of accuracy_grade)", low=0.0, high=1.0),
     Param("accuracy_grade", 5, "1", "ISO 1328-1 accuracy grade Q of the profile tolerance", kind=int, low=1,
           high=12),
-    Param("omega_band", 0.02, "1", "wave generator tolerance: the ring is also computed at omega* (1 -+ band) "
-          "and judged on the worst (0: off)", low=0.0, high=0.2),
+    Param("omega_band", 0.02, "1", "wave generator tolerance: the flexspline is also meshed at omega* (1 -+ band) "
+          "with the circular spline as built, and judged on the worst (0: off)", low=0.0, high=0.2),
     Param("generating_section", -1, "1", "the section whose envelope cuts the circular spline (0 = rear, "
           "sections - 1 = front; -1: found by the engine: with relief profile the first from the front whose "
           "shaped sections share the contact evenly, with the thinning laws the first that no other section penetrates)",

@@ -177,7 +177,7 @@ def run_design(design, progress=None):
         _check_given(result)
         result.figures["workshop"] = _workshop(result)
         if design.omega_band and design.body_type == "ring":
-            result.figures["band"] = _band(design)
+            result.figures["band"] = _band(result)
         if design.drive == "pancake":
             result.dynamic = _dynamic_spline(design)
             verdict = result.dynamic.verdict()
@@ -258,19 +258,31 @@ def _dynamic_spline(design):
 BAND_FIGURES = ("teeth_in_contact", "meshing_depth", "min_clearance", "tip_clearance_minor")
 
 
-def _band(design):
-    """The design at omega* (1 -+ omega_band): each end's figures (BAND_FIGURES) or its
-    refusal, and the worst of each figure over the band's ends."""
+def _band(result):
+    """The omega* band against the circular spline as built: the flexspline deformed
+    at omega* (1 -+ omega_band) (the wave generator's tolerance) meshing with the
+    nominal's final curves, each end's BAND_FIGURES by the exact sweep of
+    :func:`.coning.against` (min_clearance < 0: the teeth come that far into the
+    circular spline; meshing_depth: the end's tip at the major axis minus the built tip
+    circle; tip_clearance_minor: the built tip circle minus the end's tip at the minor
+    axis; teeth_in_contact: pairs within the fit tolerance of the built flanks), or its
+    refusal (no wave generator of that omega*), and the worst of each over the ends."""
+    design = result.design
+    curves = coning.working_curves(result)
     ends = []
     for factor in (1 - design.omega_band, 1 + design.omega_band):
         omega = design.omega_star * factor
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                f = _run_section(design.replace(omega_star=omega)).figures
-            ends.append({"omega_star": omega, **{k: f[k] for k in BAND_FIGURES}, "refused": None})
+                end = design.replace(omega_star=omega)
+            row = coning.against(result, end, result.outline, curves)
+            row["tip_clearance_minor"] = result.space.r_tip - minor_axis_tip(result.outline, wave_generator(end))
+            ends.append({"omega_star": omega, **{k: row[k] for k in BAND_FIGURES},
+                         "min_clearance_phi_deg": row["min_clearance_phi_deg"], "refused": None})
         except DesignError as exc:
-            ends.append({"omega_star": omega, **{k: None for k in BAND_FIGURES}, "refused": str(exc)})
+            ends.append({"omega_star": omega, **{k: None for k in BAND_FIGURES}, "min_clearance_phi_deg": None,
+                         "refused": str(exc)})
     worst = {k: min((e[k] for e in ends if e[k] is not None), default=None) for k in BAND_FIGURES}
     return {"band": design.omega_band, "ends": ends, "worst": worst,
             "refused": next((e["refused"] for e in ends if e["refused"]), None)}

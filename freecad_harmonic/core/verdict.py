@@ -33,9 +33,12 @@ Findings (h = flexspline tooth height, m = module, Z_F = flexspline teeth):
   tenth the load is carried by few teeth.
 
 - omega* band: with ``omega_band`` (default 2 %, the wave generator's tolerance) the
-  ring is also computed at omega* (1 -+ band); jumping risk, tip interference and the
-  contact zone are judged on the worst of the three, and a refusal at an end of the
-  band is the finding ``omega_band`` (warning).
+  ring's flexspline is also meshed at omega* (1 -+ band) with the circular spline as
+  built (pipeline._band); jumping risk, tip interference and the contact zone are
+  judged on the worst of the three, a refusal at an end of the band (no wave
+  generator of that omega*) is the finding ``omega_band`` (warning), and teeth that
+  come into the built circular spline by more than the profile tolerance at an end
+  are ``omega_band_interference`` (warning: less is within what the workshop makes).
 - ``edge_contact`` (warning): a corner of the tooth (the outline turns by more than
   10 deg there) is what touches the circular spline over some wave-generator angles
   (its trochoid traces the flank): those pairs are reported apart
@@ -135,6 +138,17 @@ def assess(design, figures, limits=None):
     held("small_contact_zone", "warning", "teeth_in_contact", pairs,
          t["contact_share_min"] * z, "pairs", 1.0, f"small contact zone (fewer than {t['contact_share_min']:g} Z_F "
          f"tooth pairs on the flanks){where}")
+    ends = [e for e in band.get("ends", ()) if e.get("min_clearance") is not None]
+    if ends and tol is not None:
+        end = min(ends, key=lambda e: e["min_clearance"])
+        if end["min_clearance"] < -tol:
+            into = -end["min_clearance"]
+            out.append(Finding("omega_band_interference", "warning", "min_clearance", -into * 1e3, -tol * 1e3, "µm",
+                               "band value < -tolerance", f"interference in the wave generator's tolerance band: "
+                               f"at omega* {end['omega_star']:.4g} the flexspline teeth come {into * 1e3:.4g} µm "
+                               f"into the circular spline as built, more than the profile tolerance "
+                               f"{tol * 1e3:.4g} µm (add backlash of at least {into * 1e3:.2g} µm, or hold "
+                               f"the wave generator closer: omega_band)"))
     if band.get("refused"):
         out.append(Finding("omega_band", "warning", "omega_star", None, band["band"], "", "refused in the band",
                            f"the wave generator's tolerance band (omega* -+{band['band']:.0%}) is not safe: "

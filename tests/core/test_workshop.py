@@ -1,14 +1,17 @@
 """Verdicts that know the workshop: the ISO 1328-1 profile tolerance, the pairs within
 1, 2 and 5 tolerances, a tooth corner's contact apart, the omega* band, and a
 penetration smaller than the tolerance as its own finding."""
+import copy
 import math
-import warnings
 
 import numpy as np
 import pytest
 
 from freecad_harmonic.core import Design, run_design
 from freecad_harmonic.core import verdict, workshop
+from freecad_harmonic.core.kinematics import wave_generator
+
+from . import brute
 
 STRAIGHT = [[-0.30, -0.18], [-0.20, -0.18], [-0.09, 0.16], [0.09, 0.16], [0.20, -0.18], [0.30, -0.18]]
 
@@ -53,16 +56,77 @@ def test_corners_are_where_the_outline_turns():
     assert not workshop.corners(arc).any()  # 1.2 deg per vertex
 
 
-def test_the_band_ends_are_the_design_at_omega_star_times_one_plus_minus_band(default):
-    band = default.figures["band"]
+def _turned(points, angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.column_stack([points[:, 0] * c + points[:, 1] * s, -points[:, 0] * s + points[:, 1] * c])
+
+
+def _band_penetration(result, omega, n_phi=2881, window=200):
+    """The deepest a vertex of the tooth at ``omega`` comes into the circular spline as
+    built (mm, 0: none), by brute force: the tooth placed at n_phi uniform angles (the
+    exact pose), each vertex beyond the final profile (a polar graph r(theta) over five
+    pitches) measured to its nearest segment. A grid only samples the angles, so this
+    is a lower bound of the depth over continuous phi."""
+    d = result.design
+    chain = np.vstack([_turned(result.profile, k * d.pitch_angle) for k in range(-2, 3)])
+    theta = np.arctan2(chain[:, 0], chain[:, 1])
+    order = np.argsort(theta)
+    chain, theta = chain[order], theta[order]
+    x, y = brute.tooth_in_cs_frame(np.asarray(result.outline), wave_generator(d.replace(omega_star=omega)),
+                                   np.linspace(-np.pi / 2, np.pi / 2, n_phi))
+    pts = np.column_stack([x.ravel(), y.ravel()])
+    th = np.arctan2(pts[:, 0], pts[:, 1])
+    into = (np.abs(th) < 1.5 * d.pitch_angle) & (np.hypot(*pts.T) > np.interp(th, theta, np.hypot(*chain.T)))
+    if not into.any():
+        return 0.0
+    p = pts[into]
+    near = np.clip(np.searchsorted(theta, th[into])[:, None] + np.arange(-window, window), 0, len(chain) - 2)
+    a, ab = chain[near], chain[near + 1] - chain[near]
+    u = np.clip(np.einsum("ijk,ijk->ij", p[:, None] - a, ab) / np.einsum("ijk,ijk->ij", ab, ab), 0, 1)
+    return float(np.hypot(*(p[:, None] - a - u[..., None] * ab).transpose(2, 0, 1)).min(axis=1).max())
+
+
+@pytest.mark.parametrize("keys", [{}, {"tooth": {"form": "involute"}}])
+def test_the_band_ends_mesh_with_the_circular_spline_as_built(default, keys):
+    """Each end of the omega* band is the flexspline at omega* (1 -+ 2 %) against the
+    nominal circular spline (not one made for that omega*): its interference is a brute
+    force's (to the sampling of phi and of the curves),
+    its meshing depth and minor-axis tip clearance are the tooth's own radii at phi = 0
+    and +-90 deg against the built tip circle, and the worst are the ends' worst."""
+    res = default if not keys else run_design(Design(**keys))
+    band, d = res.figures["band"], res.design
+    r_tip = res.space.r_tip
     for end, factor in zip(band["ends"], (0.98, 1.02)):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            alone = run_design(Design(omega_star=factor, omega_band=0.0))
-        assert end["omega_star"] == pytest.approx(factor)
-        assert end["teeth_in_contact"] == pytest.approx(alone.figures["teeth_in_contact"], rel=1e-12)
-    assert band["worst"]["teeth_in_contact"] == min(e["teeth_in_contact"] for e in band["ends"])
-    assert "band" not in run_design(Design(omega_band=0.0)).figures
+        assert end["omega_star"] == pytest.approx(factor * d.omega_star, rel=1e-12) and end["refused"] is None
+        depth = _band_penetration(res, end["omega_star"])
+        assert depth > 0 and end["min_clearance"] < 0  # both ends come into the built spline (docs/studies.md)
+        # the brute force samples phi (below by at most 2e-4 m); both sample the final
+        # curves within 1e-6 m (either may be above by that)
+        assert -end["min_clearance"] - 2e-4 * d.module <= depth <= -end["min_clearance"] + 2e-6 * d.module
+        x, y = brute.tooth_in_cs_frame(np.asarray(res.outline), wave_generator(d.replace(omega_star=end["omega_star"])),
+                                       np.array([0.0, np.pi / 2, -np.pi / 2]))
+        radius = np.hypot(x, y).max(axis=1)
+        assert end["meshing_depth"] == pytest.approx(radius[0] - r_tip, abs=1e-9)
+        assert end["tip_clearance_minor"] == pytest.approx(r_tip - max(radius[1], radius[2]), abs=1e-9)
+    # a larger deflection reaches deeper into the tip circle as built
+    lo, hi = band["ends"]
+    assert lo["meshing_depth"] < res.figures["meshing_depth"] < hi["meshing_depth"]
+    for key in ("teeth_in_contact", "meshing_depth", "min_clearance", "tip_clearance_minor"):
+        assert band["worst"][key] == min(e[key] for e in band["ends"])
+    assert "band" not in run_design(Design(**keys, omega_band=0.0)).figures
+
+
+def test_an_interference_in_the_band_beyond_the_tolerance_is_a_warning(default):
+    """The band's interference is judged against the profile tolerance: within it no
+    finding (the default: 2.3 um against 2.7 um), beyond it a warning naming the end."""
+    tol = default.figures["workshop"]["profile_tolerance"]
+    assert -default.figures["band"]["worst"]["min_clearance"] < tol
+    assert "omega_band_interference" not in {x.name for x in default.verdict().findings}
+    f = copy.deepcopy(default.figures)
+    f["band"]["ends"][1]["min_clearance"] = -1.5 * tol
+    found = [x for x in verdict.assess(default.design, f).findings if x.name == "omega_band_interference"]
+    assert len(found) == 1 and found[0].severity == "warning" and "1.02" in found[0].text
+    assert verdict.assess(default.design, f).overall == verdict.WARNINGS
 
 
 def test_a_penetration_within_the_tolerance_is_its_own_finding(default):
