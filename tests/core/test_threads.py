@@ -29,20 +29,28 @@ def _probe(first="", **env):
     return json.loads(proc.stdout.splitlines()[-1])
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="one core: the BLAS has one thread anyway")
+def _numpy_alone():
+    """The most threads numpy's BLAS takes on its own here (0: a BLAS threadpoolctl does
+    not see, such as the reference BLAS)."""
+    clean = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
+    proc = subprocess.run([sys.executable, "-c", "import numpy; from threadpoolctl import threadpool_info; "
+                           "print(max([p['num_threads'] for p in threadpool_info() if p['user_api'] == 'blas'] "
+                           "or [0]))"], capture_output=True, text=True, env=clean, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    return int(proc.stdout)
+
+
 def test_the_blas_runs_on_one_thread_however_numpy_was_loaded():
+    if _numpy_alone() < 2:  # the reference BLAS (Debian 13's default) or one core
+        pytest.skip("numpy's BLAS here runs on one thread anyway")
     how, threads = _probe()
     assert how == "environment" and threads and set(threads) == {1}
     how, threads = _probe("import numpy")  # numpy first, as inside FreeCAD
     assert how == "threadpoolctl" and set(threads) == {1}
-    # without the package numpy's BLAS takes every core: the limit above is the package's doing
-    clean = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
-    proc = subprocess.run([sys.executable, "-c", "import numpy; from threadpoolctl import threadpool_info; "
-                           "print(max(p['num_threads'] for p in threadpool_info() if p['user_api'] == 'blas'))"],
-                          capture_output=True, text=True, env=clean, timeout=120)
-    assert int(proc.stdout) > 1
 
 
 def test_a_count_the_user_chose_is_kept():
     how, threads = _probe(OPENBLAS_NUM_THREADS="2")
-    assert how == "user" and set(threads) == {2}
+    assert how == "user"
+    if _numpy_alone() >= 2:
+        assert set(threads) == {2}
