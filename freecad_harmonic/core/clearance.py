@@ -21,8 +21,9 @@ half turn that is in contact gives the tooth pairs in contact, 2 Z_F width / 360
 from collections import namedtuple
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 from scipy.spatial import cKDTree
+
+from .envelope import golden_max
 
 from .kinematics import wave_generator
 from .profile import Arc, sample
@@ -39,6 +40,9 @@ right_vertex (p,) the outline vertex nearest the curves at each phi."""
 COPIES = 3
 #: worst samples refined over continuous phi
 REFINED = 6
+#: golden-section steps of a refinement: its bracket of two sampling steps (2 deg at the
+#: default 181 steps) shrinks by 0.618^27, to 1e-7 rad
+REFINE_ITERATIONS = 27
 
 
 class Curves:
@@ -162,10 +166,11 @@ def sweep(design, outline, curves, steps=None, refine=True, corners=None):
     both = smallest(full, outline, wg, phi)
     step = phi[1] - phi[0]
     worst, at = float(both.min()), float(phi[int(np.argmin(both))])
-    for k in np.argsort(both)[:REFINED if refine else 0]:
-        value, where = _refined(full, outline, wg, phi[k], step)
-        if value < worst:
-            worst, at = value, where
+    if refine:
+        value, where = _refined(full, outline, wg, phi[np.argsort(both)[:REFINED]], step)
+        k = int(np.argmin(value))
+        if value[k] < worst:
+            worst, at = float(value[k]), float(where[k])
     theta = float(smallest(full, outline, wg, at, where=True)[1][0])
     found_pairs, ranges = {}, {}
     for name, c in (("left", left), ("right", right)):
@@ -190,14 +195,16 @@ def given_minimum(design, simple, given, curves, slack):
     near = phi[rough <= rough.min() + slack]
     exact = smallest(full, given, wg, near)
     k = int(np.argmin(exact))
-    value, where = _refined(full, given, wg, near[k], phi[1] - phi[0])
-    return (value, where) if value < exact[k] else (float(exact[k]), float(near[k]))
+    value, where = _refined(full, given, wg, near[k:k + 1], phi[1] - phi[0])
+    return (float(value[0]), float(where[0])) if value[0] < exact[k] else (float(exact[k]), float(near[k]))
 
 
 def _refined(curves, outline, wg, phi, step):
     """(smallest clearance, at phi) of the outline over continuous phi within one
-    sampling step either side of ``phi`` (bounded scalar minimisation to 1e-7 rad)."""
-    res = minimize_scalar(lambda f: smallest(curves, outline, wg, f)[0],
-                          bounds=(max(phi - step, -np.pi / 2), min(phi + step, np.pi / 2)), method="bounded",
-                          options={"xatol": 1e-7})
-    return float(res.fun), float(res.x)
+    sampling step either side of each of ``phi`` (p,), all brackets at once by golden
+    section (:func:`.envelope.golden_max` of minus the clearance, REFINE_ITERATIONS
+    steps: to 1e-7 rad)."""
+    phi = np.asarray(phi, dtype=float)
+    lo, hi = np.maximum(phi - step, -np.pi / 2), np.minimum(phi + step, np.pi / 2)
+    value, where = golden_max(lambda f: -smallest(curves, outline, wg, f), lo, hi, REFINE_ITERATIONS)
+    return -value, where
