@@ -229,6 +229,17 @@ def cmd_envelope(args):
         print("gauge pins: " + ", ".join(
             f"{name} {g['dimension']:.4f} mm with {g['pin_diameter']:.2f} mm pins" if g else f"{name}: no gauge pin seats"
             for name, g in gauge))
+    band = f.get("band")
+    if band:
+        def end(e):
+            if e["refused"]:
+                return f"at {e['omega_star']:.4g} refused ({e['refused']})"
+            c = e["min_clearance"] * 1e3
+            return (f"at {e['omega_star']:.4g} " + (f"{-c:.3g} µm into it" if c < 0 else f"{c:.3g} µm clear")
+                    + f", {e['teeth_in_contact']:.1f} tooth pairs, meshing depth {e['meshing_depth'] * 1e3:.1f} µm")
+        print(f"omega* band (wave generator -+{band['band']:.0%}, against the circular spline as built): "
+              + "; ".join(end(e) for e in band["ends"])
+              + f" (profile tolerance {f['workshop']['profile_tolerance'] * 1e3:.3g} µm)")
     for row in f.get("sections", []):
         print(f"  section {row['index']}: z = {row['z']:.3f} mm, omega* = {row['omega_star']:.4f}, "
               f"min clearance {row['min_clearance'] * 1e3:.3f} µm, meshing depth {row['meshing_depth'] * 1e3:.1f} µm, "
