@@ -1,6 +1,7 @@
 """The guarantee, property-based over the documented ranges: every design is either
 refused in one line or gives an envelope within 2.5e-4 m of an independent brute
-force and a written profile that no position of the tooth penetrates."""
+force and a written profile that no position of the tooth penetrates, and an omega*
+band whose interference with that profile a brute force does not find deeper."""
 import json
 import os
 import subprocess
@@ -81,6 +82,14 @@ def test_refused_or_exact_and_interference_free(data):
     assert brute.penetration(res, count=48) < PENETRATION * m
     assert res.figures["min_clearance"] >= -PENETRATION * m
     assert res.figures["meshing_depth"] > 0
+    # the omega* band against the circular spline as built: no end comes into it deeper
+    # than the engine says, to the engine's accuracy (a brute force of 1441 angles found
+    # 3e-5 m more on m 0.05, Z_R - Z_F = 4, omega* 1.6: the sweep refines its six worst
+    # samples only)
+    for end in (res.figures.get("band") or {}).get("ends", []):
+        if end["refused"] is None:
+            depth = brute.band_penetration(res, end["omega_star"], n_phi=1441)
+            assert depth <= max(-end["min_clearance"], 0.0) + PENETRATION * m, (end, depth / m)
 
 
 @settings(max_examples=12, deadline=None, derandomize=True, database=None,

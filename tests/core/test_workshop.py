@@ -56,36 +56,6 @@ def test_corners_are_where_the_outline_turns():
     assert not workshop.corners(arc).any()  # 1.2 deg per vertex
 
 
-def _turned(points, angle):
-    c, s = np.cos(angle), np.sin(angle)
-    return np.column_stack([points[:, 0] * c + points[:, 1] * s, -points[:, 0] * s + points[:, 1] * c])
-
-
-def _band_penetration(result, omega, n_phi=2881, window=200):
-    """The deepest a vertex of the tooth at ``omega`` comes into the circular spline as
-    built (mm, 0: none), by brute force: the tooth placed at n_phi uniform angles (the
-    exact pose), each vertex beyond the final profile (a polar graph r(theta) over five
-    pitches) measured to its nearest segment. A grid only samples the angles, so this
-    is a lower bound of the depth over continuous phi."""
-    d = result.design
-    chain = np.vstack([_turned(result.profile, k * d.pitch_angle) for k in range(-2, 3)])
-    theta = np.arctan2(chain[:, 0], chain[:, 1])
-    order = np.argsort(theta)
-    chain, theta = chain[order], theta[order]
-    x, y = brute.tooth_in_cs_frame(np.asarray(result.outline), wave_generator(d.replace(omega_star=omega)),
-                                   np.linspace(-np.pi / 2, np.pi / 2, n_phi))
-    pts = np.column_stack([x.ravel(), y.ravel()])
-    th = np.arctan2(pts[:, 0], pts[:, 1])
-    into = (np.abs(th) < 1.5 * d.pitch_angle) & (np.hypot(*pts.T) > np.interp(th, theta, np.hypot(*chain.T)))
-    if not into.any():
-        return 0.0
-    p = pts[into]
-    near = np.clip(np.searchsorted(theta, th[into])[:, None] + np.arange(-window, window), 0, len(chain) - 2)
-    a, ab = chain[near], chain[near + 1] - chain[near]
-    u = np.clip(np.einsum("ijk,ijk->ij", p[:, None] - a, ab) / np.einsum("ijk,ijk->ij", ab, ab), 0, 1)
-    return float(np.hypot(*(p[:, None] - a - u[..., None] * ab).transpose(2, 0, 1)).min(axis=1).max())
-
-
 @pytest.mark.parametrize("keys", [{}, {"tooth": {"form": "involute"}}])
 def test_the_band_ends_mesh_with_the_circular_spline_as_built(default, keys):
     """Each end of the omega* band is the flexspline at omega* (1 -+ 2 %) against the
@@ -98,7 +68,7 @@ def test_the_band_ends_mesh_with_the_circular_spline_as_built(default, keys):
     r_tip = res.space.r_tip
     for end, factor in zip(band["ends"], (0.98, 1.02)):
         assert end["omega_star"] == pytest.approx(factor * d.omega_star, rel=1e-12) and end["refused"] is None
-        depth = _band_penetration(res, end["omega_star"])
+        depth = brute.band_penetration(res, end["omega_star"])
         assert depth > 0 and end["min_clearance"] < 0  # both ends come into the built spline (docs/studies.md)
         # the brute force samples phi (below by at most 2e-4 m); both sample the final
         # curves within 1e-6 m (either may be above by that)
