@@ -61,6 +61,32 @@ def test_solid_is_valid_closed_and_has_the_right_volume(drive):
     assert drive.CircularSplineVolume.Value == pytest.approx(expected, rel=1e-5)
 
 
+def test_the_edges_integral_is_occs_point_by_point(drive):
+    """The volume's B-spline edges, evaluated all at once from their poles (scipy), give
+    the integral OCC's own point evaluation gives, edge by edge, to 1e-12 of the largest."""
+    import numpy as np
+    from freecad_harmonic.cad import shapes
+
+    xg, wg = np.polynomial.legendre.leggauss(16)
+    edges = [e for f in shapes.faces_at(drive.Shape, drive.Shape.BoundBox.ZMin) for w in f.Wires
+             for e in w.OrderedEdges]
+    splines = [e for e in edges if e.Curve.TypeId == "Part::GeomBSplineCurve"]
+    assert len(splines) > 100
+    fast = np.array([shapes._edge_green(e, xg, wg) for e in splines])
+    slow = []
+    for e in splines:
+        u0, u1 = e.ParameterRange
+        knots = sorted({u0, u1, *[k for k in e.Curve.getKnots() if u0 < k < u1]})
+        total = 0.0
+        for a, b in zip(knots, knots[1:]):
+            for x, w in zip(xg, wg):
+                u = a + (b - a) / 2 * (x + 1)
+                p, d = e.valueAt(u), e.derivative1At(u)
+                total += w * (b - a) / 2 * (p.x * d.y - p.y * d.x)
+        slow.append(total)
+    assert np.max(np.abs(fast - np.array(slow))) < 1e-12 * np.max(np.abs(slow))
+
+
 def test_the_pins_dimensions_are_read_only_properties(drive):
     """The drive's pins properties are the engine's figures (core.pins), in mm, read-only."""
     pin = drive.Proxy.result(drive).figures["workshop"]["pins"]
