@@ -146,27 +146,34 @@ def _turned(points, angle):
     return np.column_stack([points[:, 0] * c + points[:, 1] * s, -points[:, 0] * s + points[:, 1] * c])
 
 
-def band_penetration(result, omega, n_phi=2881, window=200):
+def band_penetration(result, omega, n_phi=2881):
     """The deepest a vertex of the tooth at ``omega`` comes into the circular spline as
     built (mm, 0: none), by brute force: the tooth placed at n_phi uniform angles (the
     exact pose), each vertex beyond the final profile (a polar graph r(theta) over five
-    pitches) measured to its nearest segment. A grid only samples the angles, so this
-    is a lower bound of the depth over continuous phi."""
+    pitches) measured to its nearest segment. Its depth is at most its radial gap g, so
+    only segments within the polar angle asin(g / r) of it can hold its nearest point,
+    and vertices are taken deepest gap first until g falls below the depth found. A grid
+    only samples the angles, so this is a lower bound of the depth over continuous phi."""
     d = result.design
     chain = np.vstack([_turned(result.profile, k * d.pitch_angle) for k in range(-2, 3)])
     theta = np.arctan2(chain[:, 0], chain[:, 1])
     order = np.argsort(theta)
     chain, theta = chain[order], theta[order]
     x, y = tooth_in_cs_frame(np.asarray(result.outline), wave_generator(d.replace(omega_star=omega)),
-                                   np.linspace(-np.pi / 2, np.pi / 2, n_phi))
+                             np.linspace(-np.pi / 2, np.pi / 2, n_phi))
     pts = np.column_stack([x.ravel(), y.ravel()])
-    th = np.arctan2(pts[:, 0], pts[:, 1])
-    into = (np.abs(th) < 1.5 * d.pitch_angle) & (np.hypot(*pts.T) > np.interp(th, theta, np.hypot(*chain.T)))
-    if not into.any():
-        return 0.0
-    p = pts[into]
-    near = np.clip(np.searchsorted(theta, th[into])[:, None] + np.arange(-window, window), 0, len(chain) - 2)
-    a, ab = chain[near], chain[near + 1] - chain[near]
-    length2 = np.maximum(np.einsum("ijk,ijk->ij", ab, ab), 1e-300)  # a copy's last point is the next one's first
-    u = np.clip(np.einsum("ijk,ijk->ij", p[:, None] - a, ab) / length2, 0, 1)
-    return float(np.hypot(*(p[:, None] - a - u[..., None] * ab).transpose(2, 0, 1)).min(axis=1).max())
+    th, r = np.arctan2(pts[:, 0], pts[:, 1]), np.hypot(pts[:, 0], pts[:, 1])
+    gap = r - np.interp(th, theta, np.hypot(*chain.T))
+    into = np.flatnonzero((np.abs(th) < 1.5 * d.pitch_angle) & (gap > 0))
+    best = 0.0
+    for k in into[np.argsort(-gap[into])]:
+        if gap[k] <= best:
+            break
+        span = np.arcsin(min(gap[k] / r[k], 1.0)) * (1 + 1e-9)
+        lo = max(int(np.searchsorted(theta, th[k] - span)) - 1, 0)
+        hi = min(int(np.searchsorted(theta, th[k] + span)) + 1, len(chain) - 1)
+        a, ab = chain[lo:hi], chain[lo + 1:hi + 1] - chain[lo:hi]
+        length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)  # a copy's last point is the next one's first
+        u = np.clip(np.einsum("ij,ij->i", pts[k] - a, ab) / length2, 0, 1)
+        best = max(best, float(np.hypot(*(pts[k] - a - u[:, None] * ab).T).min()))
+    return best
