@@ -23,7 +23,7 @@ from collections import namedtuple
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .envelope import golden_max
+from .envelope import SCAN, scan_max
 
 from .kinematics import wave_generator
 from .profile import Arc, sample
@@ -40,9 +40,10 @@ right_vertex (p,) the outline vertex nearest the curves at each phi."""
 COPIES = 3
 #: worst samples refined over continuous phi
 REFINED = 6
-#: golden-section steps of a refinement: its bracket of two sampling steps (2 deg at the
-#: default 181 steps) shrinks by 0.618^27, to 1e-7 rad
-REFINE_ITERATIONS = 27
+#: golden-section steps of a refinement, after its scan of SCAN + 1 angles over two
+#: sampling steps (2 deg at the default 181 steps): the scan's best bracket of a sixth of
+#: a step shrinks by 0.618^22, to 1e-7 rad
+REFINE_ITERATIONS = 22
 
 
 class Curves:
@@ -201,10 +202,13 @@ def given_minimum(design, simple, given, curves, slack):
 
 def _refined(curves, outline, wg, phi, step):
     """(smallest clearance, at phi) of the outline over continuous phi within one
-    sampling step either side of each of ``phi`` (p,), all brackets at once by golden
-    section (:func:`.envelope.golden_max` of minus the clearance, REFINE_ITERATIONS
-    steps: to 1e-7 rad)."""
+    sampling step either side of each of ``phi`` (p,), all brackets at once: a scan of
+    SCAN + 1 angles, then golden section about the scan's best (:func:`.envelope.scan_max`
+    of minus the clearance, REFINE_ITERATIONS steps: to 1e-7 rad). The scan is needed:
+    the clearance is the smallest over the outline's vertices, a sawtooth in phi whose
+    narrow dips a golden section alone walks past (5e-5 m missed on m 0.05, Z_R - Z_F
+    = 4, omega* 1.568, found by the property test's brute force)."""
     phi = np.asarray(phi, dtype=float)
     lo, hi = np.maximum(phi - step, -np.pi / 2), np.minimum(phi + step, np.pi / 2)
-    value, where = golden_max(lambda f: -smallest(curves, outline, wg, f), lo, hi, REFINE_ITERATIONS)
+    value, where = scan_max(lambda f: -smallest(curves, outline, wg, f), lo, hi, SCAN, REFINE_ITERATIONS)
     return -value, where
