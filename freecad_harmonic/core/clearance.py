@@ -12,11 +12,11 @@ P the nearest point of the curves' polyline (the nearest vertex's two segments: 
 exact normal distance, not the radial gap turned by a slope). Per flank, c(phi) is the
 smallest c of its vertices (the left flank: the outline from its start to the tip,
 the right flank from the tip on). The tooth's smallest clearance is min over phi of
-both, sampled at the design's steps and refined around the worst samples by a bounded
-minimisation in continuous phi. A tooth at phi is in contact on a flank when
+both, sampled at the design's steps and refined around the worst samples in
+continuous phi (:func:`_refined`: a scan of each bracket, then golden section). A tooth at phi is in contact on a flank when
 c(phi) - backlash <= fit_tolerance (within the band the flanks are fitted in, once
-the design's backlash is taken up); the share of the
-half turn that is in contact gives the tooth pairs in contact, 2 Z_F width / 360 deg.
+the design's backlash is taken up); the share of the half turn that is in contact
+gives the tooth pairs in contact, 2 Z_F width / 360 deg.
 """
 from collections import namedtuple
 
@@ -24,7 +24,6 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .envelope import SCAN, scan_max
-
 from .kinematics import wave_generator
 from .profile import Arc, sample
 

@@ -84,8 +84,8 @@ def test_refused_or_exact_and_interference_free(data):
     assert res.figures["meshing_depth"] > 0
     # the omega* band against the circular spline as built: no end comes into it deeper
     # than the engine says, to the engine's accuracy (a brute force of 1441 angles found
-    # 3e-5 m more on m 0.05, Z_R - Z_F = 4, omega* 1.6: the sweep refines its six worst
-    # samples only)
+    # 3e-5 m more on m 0.05, Z_R - Z_F = 4, omega* 1.6 while the sweep's refinement was a
+    # golden section alone; with its scan the engine is the deeper there)
     for end in (res.figures.get("band") or {}).get("ends", []):
         if end["refused"] is None:
             depth = brute.band_penetration(res, end["omega_star"], n_phi=1441)

@@ -44,7 +44,8 @@ def test_the_fixed_spline_is_the_standard_drives_and_the_output_turns_back():
     d = Design(module=0.5, z_flex=100, z_circular=104, rays=1000)
     standard, pancake = run_design(d), run_design(d.replace(drive="pancake"))
     # the same profile to rounding: two runs of one design in one process can differ by
-    # some 1e-14 mm (measured in 5 of 6 repeats, on session 15's code too; cause not found)
+    # some 1e-14 mm (measured in 5 of 6 repeats, on session 15's code too; core.study's
+    # DIGITS note puts it on numpy's vector loops, which start where memory alignment lets them)
     assert np.allclose(standard.profile, pancake.profile, rtol=0.0, atol=1e-9 * d.module)
     assert standard.dynamic is None and "dynamic_spline" not in standard.figures
     out = pancake.figures["dynamic_spline"]

@@ -60,9 +60,9 @@ def test_corners_are_where_the_outline_turns():
 def test_the_band_ends_mesh_with_the_circular_spline_as_built(default, keys):
     """Each end of the omega* band is the flexspline at omega* (1 -+ 2 %) against the
     nominal circular spline (not one made for that omega*): its interference is a brute
-    force's (to the sampling of phi and of the curves),
-    its meshing depth and minor-axis tip clearance are the tooth's own radii at phi = 0
-    and +-90 deg against the built tip circle, and the worst are the ends' worst."""
+    force's (to the sampling of phi and of the curves), its meshing depth and minor-axis
+    tip clearance are the tooth's own radii at phi = 0 and +-90 deg against the built tip
+    circle, and the worst are the ends' worst."""
     res = default if not keys else run_design(Design(**keys))
     band, d = res.figures["band"], res.design
     r_tip = res.space.r_tip
