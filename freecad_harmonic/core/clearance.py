@@ -13,10 +13,19 @@ exact normal distance, not the radial gap turned by a slope). Per flank, c(phi) 
 smallest c of its vertices (the left flank: the outline from its start to the tip,
 the right flank from the tip on). The tooth's smallest clearance is min over phi of
 both, sampled at the design's steps and refined around the worst samples in
-continuous phi (:func:`_refined`: a scan of each bracket, then golden section). A tooth at phi is in contact on a flank when
-c(phi) - backlash <= fit_tolerance (within the band the flanks are fitted in, once
-the design's backlash is taken up); the share of the half turn that is in contact
-gives the tooth pairs in contact, 2 Z_F width / 360 deg.
+continuous phi (:func:`_refined`: a scan of each bracket, then golden section). A
+tooth at phi is in contact on a flank when c(phi) - backlash <= fit_tolerance (within
+the band the flanks are fitted in, once the design's backlash is taken up); the share
+of the half turn that is in contact gives the tooth pairs in contact, 2 Z_F
+width / 360 deg.
+
+Against the whole profile c is 1-Lipschitz in q, to within Curves.excess: a vertex
+that has moved by |dq| has changed its c by at most |dq| + excess. The smallest
+clearance over the whole outline therefore measures only the vertices that can be
+the smallest (:func:`sampled`, :func:`candidates`); what it leaves out it bounds,
+and the values are those of measuring every vertex (tests/core/test_clearance.py).
+The flank figures measure every vertex: their distance to the working flanks alone
+takes its sign from the whole profile, and jumps where a vertex crosses a tip land.
 """
 from collections import namedtuple
 
@@ -71,6 +80,11 @@ class Curves:
         # interleaved runs; a query on every core gains 1.13x more and was left out,
         # the studies already run one design per core)
         self.tree = cKDTree(self.p, balanced_tree=False, compact_nodes=False)
+        #: how far :meth:`nearest`'s distance can exceed the polyline's, at most: half the
+        #: longest segment (the nearest point lies on a segment one of whose ends is
+        #: within half its length of it, and that end is at least as far as the nearest
+        #: vertex, whose two segments are measured)
+        self.excess = 0.5 * float(np.hypot(*np.diff(self.p, axis=0).T).max())
 
     def nearest(self, q):
         """(signed distance, nearest point of the polyline) of points q (n, 2): the
@@ -154,20 +168,29 @@ def sweep(design, outline, curves, steps=None, refine=True, corners=None):
     they are (see :func:`flanks`)."""
     wg = wave_generator(design)
     phi = np.linspace(-np.pi / 2, np.pi / 2, steps or design.steps)
+    step = phi[1] - phi[0]
+    q, shape = placed(outline, wg, phi)
+    q = q.reshape(shape + (2,))  # (p, n, 2): every vertex at every sample
+    reach = speed_bound(q, step) * step  # how far a vertex moves in one step, at most
+    slack = SLACK * design.module + curves.full.excess
     found = []
     for side in flanks(outline, design.r_m, corners):
         if len(side):
-            c, _, k = smallest(curves, outline[side], wg, phi, where=True)
-            found.append((c, side[k]))
+            # every vertex at every sample: against the working flanks alone the signed
+            # distance jumps (its sign is the whole profile's), so no bound prunes it
+            c = curves.signed(q[:, side].reshape(-1, 2)).reshape(len(phi), len(side))
+            k = np.argmin(c, axis=1)
+            found.append((c[np.arange(len(phi)), k], side[k]))
         else:
             found.append((np.full(len(phi), np.inf), np.zeros(len(phi), dtype=int)))
     (left, left_vertex), (right, right_vertex) = found
     full = curves.full  # the clearance against all the curves, tip arcs included
-    both = smallest(full, outline, wg, phi)
-    step = phi[1] - phi[0]
+    both, _, bound = sampled(full, q, slack)
     worst, at = float(both.min()), float(phi[int(np.argmin(both))])
     if refine:
-        value, where = _refined(full, outline, wg, phi[np.argsort(both)[:REFINED]], step)
+        centre = np.argsort(both)[:REFINED]
+        keep = candidates(bound, centre, reach / 2 + slack)
+        value, where = _refined(full, outline[keep], wg, phi[centre], step)
         k = int(np.argmin(value))
         if value[k] < worst:
             worst, at = float(value[k]), float(where[k])
@@ -199,6 +222,91 @@ def given_minimum(design, simple, given, curves, slack):
     return (float(value[0]), float(where[0])) if value[0] < exact[k] else (float(exact[k]), float(near[k]))
 
 
+#: the vertices' speed bound is this many times the fastest chord between two samples
+SPEED_SAFETY = 2.0
+#: slack of the pruning bound, in modules: the polyline distance's sign is taken from
+#: the polar graph through the same points, which departs from its segments by less
+#: than their sagitta (1e-6 m; twice that here)
+SLACK = 2e-6
+
+
+def speed_bound(q, step):
+    """An upper bound (mm/rad) of how fast any vertex moves with phi: SPEED_SAFETY x
+    the longest chord |q_v(phi_i+1) - q_v(phi_i)| / step of the placed vertices
+    q (p, n, 2). The path of a vertex over one step (1 deg by default) is smooth (its
+    speed changes by a few per cent), so the chord's speed is within a few per cent of
+    its largest speed there; the factor 2 covers that many times over."""
+    chord = np.hypot(*np.moveaxis(np.diff(q, axis=0), -1, 0))
+    return SPEED_SAFETY * float(chord.max()) / step
+
+
+#: every this many samples, all the vertices are measured (see :func:`sampled`)
+COARSE = 4
+
+
+def sampled(curves, q, slack, every=COARSE):
+    """(smallest signed distance (p,), the vertex that has it (p,), bounds (p, n)) of
+    the vertices q (p, n, 2) placed at the samples, against ``curves``.
+
+    Exact at every sample, without measuring every vertex there: all the vertices are
+    measured at every ``every``-th sample (and the last). The signed distance is
+    1-Lipschitz in the point, so at a sample i between two such samples j0 < i < j1
+
+        c_v(i) >= max(c_v(j0) - |q_v(i) - q_v(j0)|, c_v(j1) - |q_v(i) - q_v(j1)|) - slack
+
+    (``slack``, mm: the sign's own tolerance, see SLACK), and c(i) is at most the
+    measured c of the vertices smallest at j0 and j1. Only the vertices whose bound
+    does not exceed that are measured at i; the others cannot be the smallest.
+    ``bounds`` holds c_v(i) where measured and the lower bound elsewhere. On the
+    default's sweep 36 % of the 181 x 209 vertex samples are measured."""
+    p, n, _ = q.shape
+    rows = np.unique(np.r_[np.arange(0, p, every), p - 1])
+    c = np.full((p, n), np.nan)
+    c[rows] = curves.signed(q[rows].reshape(-1, 2)).reshape(len(rows), n)
+    i = np.arange(p)
+    after = np.searchsorted(rows, i)
+    j1, j0 = rows[after], rows[np.maximum(after - 1, 0)]
+    between = ~np.isin(i, rows)
+    lower = np.maximum(c[j0] - np.hypot(*np.moveaxis(q - q[j0], -1, 0)),
+                       c[j1] - np.hypot(*np.moveaxis(q - q[j1], -1, 0))) - slack
+    lower[rows] = c[rows]
+    fine = i[between]
+    if len(fine):
+        # the vertices smallest at either neighbouring full sample, measured: a bound above
+        first = np.stack([np.argmin(c[j0[fine]], axis=1), np.argmin(c[j1[fine]], axis=1)], axis=1)
+        rr = np.repeat(fine, 2)
+        c[rr, first.ravel()] = curves.signed(q[rr, first.ravel()])
+        above = np.nanmin(c[fine], axis=1)
+        need = (lower[fine] <= above[:, None]) & np.isnan(c[fine])
+        ri, vi = np.nonzero(need)
+        if len(ri):
+            c[fine[ri], vi] = curves.signed(q[fine[ri], vi])
+    measured = ~np.isnan(c)
+    value = np.where(measured, c, np.inf)
+    k = np.argmin(value, axis=1)
+    return value[i, k], k, np.where(measured, c, lower)
+
+
+def candidates(each, centre, reach):
+    """Boolean mask (n,) of the vertices that can hold the smallest clearance within one
+    step either side of the samples ``centre`` (indices into ``each`` (p, n), the
+    signed distance of every vertex at every sample). The signed distance is
+    1-Lipschitz in the point and a vertex moves by at most ``reach`` (mm) from
+    either end of a half step, so over [phi_i-1, phi_i+1]
+
+        c_v(phi) >= min(c_v(phi_i-1), c_v(phi_i), c_v(phi_i+1)) - reach;
+
+    a vertex whose bound exceeds the sampled smallest clearance at phi_i (which the
+    bracket contains) is never the smallest there, and leaving it out of the
+    refinement changes none of its values."""
+    p = len(each)
+    keep = np.zeros(each.shape[1], dtype=bool)
+    for i in np.atleast_1d(centre):
+        near = each[max(i - 1, 0):min(i + 2, p)].min(axis=0)
+        keep |= near - reach <= each[i].min()
+    return keep
+
+
 def _refined(curves, outline, wg, phi, step):
     """(smallest clearance, at phi) of the outline over continuous phi within one
     sampling step either side of each of ``phi`` (p,), all brackets at once: a scan of
@@ -209,5 +317,5 @@ def _refined(curves, outline, wg, phi, step):
     = 4, omega* 1.568, found by the property test's brute force)."""
     phi = np.asarray(phi, dtype=float)
     lo, hi = np.maximum(phi - step, -np.pi / 2), np.minimum(phi + step, np.pi / 2)
-    value, where = scan_max(lambda f: -smallest(curves, outline, wg, f), lo, hi, SCAN, REFINE_ITERATIONS)
+    value, where = scan_max(lambda f: -smallest(curves, outline, wg, f), lo, hi, SCAN, REFINE_ITERATIONS, flat=True)
     return -value, where

@@ -1,0 +1,116 @@
+"""The sweep's shortcuts change none of its values: the pruned samples
+(:func:`clearance.sampled`) against every vertex measured at every sample, and the
+pruned refinement against the refinement of the whole outline."""
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from freecad_harmonic.core import Design, coning, run_design
+from freecad_harmonic.core import clearance
+from freecad_harmonic.core.kinematics import wave_generator
+
+STRAIGHT = [[-0.30, -0.18], [-0.20, -0.18], [-0.09, 0.16], [0.09, 0.16], [0.20, -0.18], [0.30, -0.18]]
+DESIGNS = {
+    "default": {},
+    "s_tooth": {"tooth": {"form": "s_tooth"}},
+    "straight, m 0.05, Z_R - Z_F = 4": {"module": 0.05, "z_flex": 200, "z_circular": 204, "omega_star": 1.15,
+                                        "tooth": {"form": "custom", "points": [[x / 4, y / 4] for x, y in STRAIGHT]}},
+    "band end of the default": {"omega_star": 0.98},
+}
+
+
+@pytest.fixture(scope="module", params=sorted(DESIGNS))
+def case(request):
+    """(design, the default's working curves, placed outline (p, n, 2), phi): the
+    outline of ``design`` swept against the curves of the design's own result, except
+    the band end, swept against the default's (as the band is)."""
+    data = DESIGNS[request.param]
+    own = run_design(Design.from_dict({k: v for k, v in data.items() if k != "omega_star"}
+                                      if request.param.startswith("band") else data))
+    d = Design.from_dict(data)
+    curves = coning.working_curves(own)
+    phi = np.linspace(-np.pi / 2, np.pi / 2, d.steps)
+    outline = d.outline()
+    q, shape = clearance.placed(outline, wave_generator(d), phi)
+    return d, curves, q.reshape(shape + (2,)), phi, outline
+
+
+def _every(curves, q):
+    """Every vertex measured at every sample: (p, n)."""
+    return curves.signed(q.reshape(-1, 2)).reshape(q.shape[:2])
+
+
+@pytest.mark.parametrize("every", [2, 4, 7])
+def test_pruned_samples_are_the_exhaustive_minimum(case, every):
+    d, curves, q, phi, _ = case
+    full = curves.full
+    exact = _every(full, q)
+    value, k, bound = clearance.sampled(full, q, clearance.SLACK * d.module + full.excess, every)
+    assert np.array_equal(value, exact.min(axis=1))
+    assert np.array_equal(exact[np.arange(len(phi)), k], value)
+    # the bounds are bounds: never above the measured value, equal where measured
+    assert np.all(bound <= exact)
+    # and they do prune: fewer than two thirds of the pairs were measured
+    assert np.count_nonzero(bound == exact) < 2 / 3 * exact.size
+
+
+def test_the_distance_is_lipschitz_within_its_stated_excess(case):
+    """What the pruning rests on, measured: between any two samples up to three steps
+    apart, no vertex's signed distance changes by more than its displacement plus
+    Curves.excess and the sign's slack."""
+    d, curves, q, phi, _ = case
+    full = curves.full
+    c = _every(full, q)
+    for lag in (1, 2, 3):
+        moved = np.hypot(*np.moveaxis(q[lag:] - q[:-lag], -1, 0))
+        assert np.all(np.abs(c[lag:] - c[:-lag]) <= moved + full.excess + clearance.SLACK * d.module)
+
+
+def test_the_speed_bound_holds_between_samples(case):
+    """The vertices' largest speed, measured on ten times finer samples, stays under the
+    bound taken from the sweep's own samples (what the refinement's pruning rests on)."""
+    d, _, q, phi, outline = case
+    bound = clearance.speed_bound(q, phi[1] - phi[0])
+    fine = np.linspace(-np.pi / 2, np.pi / 2, 10 * (len(phi) - 1) + 1)
+    qf, shape = clearance.placed(outline, wave_generator(d), fine)
+    qf = qf.reshape(shape + (2,))
+    fastest = np.hypot(*np.moveaxis(np.diff(qf, axis=0), -1, 0)).max() / (fine[1] - fine[0])
+    assert fastest < bound / 1.5
+
+
+def test_pruned_refinement_equals_the_whole_outlines(case):
+    d, curves, q, phi, outline = case
+    full, step = curves.full, phi[1] - phi[0]
+    each = _every(full, q)
+    centre = np.argsort(each.min(axis=1))[:clearance.REFINED]
+    keep = clearance.candidates(each, centre, clearance.speed_bound(q, step) * step / 2
+                                + clearance.SLACK * d.module + full.excess)
+    assert keep.sum() < len(outline)
+    wg = wave_generator(d)
+    whole = clearance._refined(full, outline, wg, phi[centre], step)
+    pruned = clearance._refined(full, outline[keep], wg, phi[centre], step)
+    assert np.array_equal(whole[0], pruned[0]) and np.array_equal(whole[1], pruned[1])
+
+
+@settings(max_examples=25, deadline=None)
+@given(start=st.integers(0, 150), length=st.integers(3, 30), every=st.integers(1, 9), data=st.data())
+def test_pruned_samples_on_any_stretch_and_any_vertices(start, length, every, data):
+    """Any run of samples, any subset of the vertices, any coarse spacing: the pruned
+    minimum is the exhaustive one."""
+    d, curves, q, phi, outline = _default_case()
+    picked = data.draw(st.lists(st.integers(0, len(outline) - 1), min_size=1, max_size=len(outline), unique=True))
+    sub = q[start:start + length][:, sorted(picked)]
+    value, _, _ = clearance.sampled(curves.full, sub, clearance.SLACK * d.module + curves.full.excess, every)
+    assert np.array_equal(value, _every(curves.full, sub).min(axis=1))
+
+
+_CACHE = {}
+
+
+def _default_case():
+    if not _CACHE:
+        d = Design()
+        phi = np.linspace(-np.pi / 2, np.pi / 2, d.steps)
+        q, shape = clearance.placed(d.outline(), wave_generator(d), phi)
+        _CACHE["c"] = (d, coning.working_curves(run_design(d)), q.reshape(shape + (2,)), phi, d.outline())
+    return _CACHE["c"]
