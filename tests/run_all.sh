@@ -1,14 +1,28 @@
 #!/usr/bin/env bash
-# The whole test suite: the core and FreeCAD 0.20 tests on the host's Debian
-# /usr/bin/python3 and the same suite on FreeCAD 1.0 in the Debian 13 chroot
-# (skipped with a message when the chroot has not been built: .ci/trixie-chroot.sh).
+# The whole test suite: the FreeCAD 0.20 tests on the host's Debian /usr/bin/python3 and
+# the same on FreeCAD 1.0 in the Debian 13 chroot (skipped with a message when the chroot
+# has not been built: .ci/trixie-chroot.sh), the core tests shared between the two.
 # The two runs go side by side (one per core of a 2-core machine: about half the time
 # of one after the other); the chroot's output is shown when both have ended. Each
 # prints its slowest tests and its time; the exit status fails when either failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=${FH_TRIXIE_ROOT:-/var/cache/freecad-harmonic/trixie}
-[ $# -gt 0 ] || set -- tests  # or the tests named: bash tests/run_all.sh tests/core/test_arcs.py
+# The core tests (numpy and scipy, no FreeCAD) run once a run: the files below in the
+# chroot (Python 3.13, numpy 2), the other core files on the host (Python 3.11, numpy
+# 1.24), chosen so that both halves take about the same time. Every cad and gui test runs
+# on both FreeCAD versions. Tests named on the command line run whole on both; without the
+# chroot the host runs everything.
+CHROOT_CORE=(test_guarantee test_envelope test_wave_generators test_ratings test_hostile test_inputs
+             test_load test_outputs test_round_tip test_pancake test_pins test_exports)
+skip_in_chroot=() skip_on_host=()
+if [ $# -eq 0 ]; then
+  set -- tests
+  for f in tests/core/test_*.py; do
+    name=$(basename "$f" .py)
+    if [[ " ${CHROOT_CORE[*]} " == *" $name "* ]]; then skip_on_host+=(--ignore="$f"); else skip_in_chroot+=(--ignore="$f"); fi
+  done
+fi
 PYTEST=(-m pytest -q -rfEs -p no:cacheprovider --durations=15 "$@")
 start=$(date +%s)
 minutes() { awk -v s="$1" 'BEGIN { printf "%.1f min", s / 60 }'; }
@@ -19,7 +33,7 @@ if [ -f "$ROOT/.freecad-harmonic-ready" ]; then
   rm -rf "$ROOT/work/freecad-harmonic"; mkdir -p "$ROOT/work"
   cp -a . "$ROOT/work/freecad-harmonic"
   log=$(mktemp)
-  args=$(printf ' %q' "${PYTEST[@]}")
+  args=$(printf ' %q' "${PYTEST[@]}" "${skip_in_chroot[@]}")
   ( chroot "$ROOT" /bin/sh -c "cd /work/freecad-harmonic && python3$args" >"$log" 2>&1
     echo $? >"$log.rc"; echo $(( $(date +%s) - start )) >"$log.time" ) &
   chroot_pid=$!
@@ -27,7 +41,8 @@ fi
 
 echo "== host: Debian 12, FreeCAD 0.20 =="
 host_log=$(mktemp)
-/usr/bin/python3 "${PYTEST[@]}" 2>&1 | tee "$host_log"
+[ -n "${chroot_pid:-}" ] || skip_on_host=()  # no chroot: the host runs every core test
+/usr/bin/python3 "${PYTEST[@]}" "${skip_on_host[@]}" 2>&1 | tee "$host_log"
 host_rc=${PIPESTATUS[0]}
 host_time=$(( $(date +%s) - start ))
 echo "== host: exit $host_rc after $(minutes $host_time) =="

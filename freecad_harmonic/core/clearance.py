@@ -32,7 +32,7 @@ from collections import namedtuple
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .envelope import SCAN, scan_max
+from .envelope import SCAN, golden_max
 from .kinematics import wave_generator
 from .profile import Arc, sample
 
@@ -190,10 +190,9 @@ def sweep(design, outline, curves, steps=None, refine=True, corners=None):
     if refine:
         centre = np.argsort(both)[:REFINED]
         keep = candidates(bound, centre, reach / 2 + slack)
-        value, where = _refined(full, outline[keep], wg, phi[centre], step)
-        k = int(np.argmin(value))
-        if value[k] < worst:
-            worst, at = float(value[k]), float(where[k])
+        value, where = _refined(full, outline[keep], wg, phi[centre], step, reach / step, slack)
+        if value < worst:
+            worst, at = value, where
     theta = float(smallest(full, outline, wg, at, where=True)[1][0])
     found_pairs, ranges = {}, {}
     for name, c in (("left", left), ("right", right)):
@@ -219,7 +218,7 @@ def given_minimum(design, simple, given, curves, slack):
     exact = smallest(full, given, wg, near)
     k = int(np.argmin(exact))
     value, where = _refined(full, given, wg, near[k:k + 1], phi[1] - phi[0])
-    return (float(value[0]), float(where[0])) if value[0] < exact[k] else (float(exact[k]), float(near[k]))
+    return (value, where) if value < exact[k] else (float(exact[k]), float(near[k]))
 
 
 #: the vertices' speed bound is this many times the fastest chord between two samples
@@ -307,15 +306,45 @@ def candidates(each, centre, reach):
     return keep
 
 
-def _refined(curves, outline, wg, phi, step):
+def _refined(curves, outline, wg, phi, step, speed=None, slack=0.0):
     """(smallest clearance, at phi) of the outline over continuous phi within one
-    sampling step either side of each of ``phi`` (p,), all brackets at once: a scan of
-    SCAN + 1 angles, then golden section about the scan's best (:func:`.envelope.scan_max`
-    of minus the clearance, REFINE_ITERATIONS steps: to 1e-7 rad). The scan is needed:
-    the clearance is the smallest over the outline's vertices, a sawtooth in phi whose
-    narrow dips a golden section alone walks past (5e-5 m missed on m 0.05, Z_R - Z_F
-    = 4, omega* 1.568, found by the property test's brute force)."""
+    sampling step either side of any of ``phi`` (p,): each bracket scanned at SCAN + 1
+    angles (one call for all), then a golden section of REFINE_ITERATIONS steps (to
+    1e-7 rad) between the scan's neighbours of its best, as :func:`.envelope.scan_max`
+    does for the largest of minus the clearance. The scan is needed: the clearance is
+    the smallest over the outline's vertices, a sawtooth in phi whose narrow dips a
+    golden section alone walks past (5e-5 m missed on m 0.05, Z_R - Z_F = 4, omega*
+    1.568, found by the property test's brute force).
+
+    ``speed`` (mm/rad, :func:`speed_bound`) and ``slack`` (mm): the golden section
+    searches within h of a scan's best (h the scan's spacing), where no vertex's
+    clearance is below its smallest at the three scanned angles by more than
+    speed h / 2 + slack; it is run only on the brackets, and with only the vertices,
+    whose bound is not above the scan's best: the result is that of every bracket
+    with every vertex."""
     phi = np.asarray(phi, dtype=float)
     lo, hi = np.maximum(phi - step, -np.pi / 2), np.minimum(phi + step, np.pi / 2)
-    value, where = scan_max(lambda f: -smallest(curves, outline, wg, f), lo, hi, SCAN, REFINE_ITERATIONS, flat=True)
-    return -value, where
+    x = lo[None, :] + (hi - lo)[None, :] * np.linspace(0.0, 1.0, SCAN + 1)[:, None]  # (SCAN + 1, b)
+    q, shape = placed(outline, wg, x.ravel())
+    c = curves.signed(q).reshape(x.shape + (len(outline),))  # (SCAN + 1, b, n)
+    m = c.min(axis=2)
+    j = np.argmin(m, axis=0)
+    cols = np.arange(len(phi))
+    best = m[j, cols]
+    k = int(np.argmin(best))
+    value, where = float(best[k]), float(x[j[k], k])
+    if speed is None:
+        live, keep = cols, np.ones(len(outline), dtype=bool)
+    else:
+        reach = speed * (hi - lo) / SCAN / 2 + slack
+        live = cols[best - reach <= value]
+        keep = np.zeros(len(outline), dtype=bool)
+        for b in live:
+            near = c[max(j[b] - 1, 0):j[b] + 2, b].min(axis=0)
+            keep |= near - reach[b] <= best[b]
+    a, z = x[np.maximum(j[live] - 1, 0), live], x[np.minimum(j[live] + 1, SCAN), live]
+    g, xg = golden_max(lambda f: -smallest(curves, outline[keep], wg, f), a, z, REFINE_ITERATIONS)
+    i = int(np.argmax(g))
+    if -g[i] < value:
+        value, where = float(-g[i]), float(xg[i])
+    return value, where

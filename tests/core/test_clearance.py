@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from freecad_harmonic.core import Design, coning, run_design
-from freecad_harmonic.core import clearance
+from freecad_harmonic.core import clearance, envelope
 from freecad_harmonic.core.kinematics import wave_generator
 
 STRAIGHT = [[-0.30, -0.18], [-0.20, -0.18], [-0.09, 0.16], [0.09, 0.16], [0.20, -0.18], [0.30, -0.18]]
@@ -79,17 +79,23 @@ def test_the_speed_bound_holds_between_samples(case):
 
 
 def test_pruned_refinement_equals_the_whole_outlines(case):
+    """The refinement with its pruned vertices and brackets gives what the scan and
+    golden section of every bracket over the whole outline give (envelope.scan_max,
+    the refinement as it was before the pruning)."""
     d, curves, q, phi, outline = case
     full, step = curves.full, phi[1] - phi[0]
     each = _every(full, q)
     centre = np.argsort(each.min(axis=1))[:clearance.REFINED]
-    keep = clearance.candidates(each, centre, clearance.speed_bound(q, step) * step / 2
-                                + clearance.SLACK * d.module + full.excess)
+    speed, slack = clearance.speed_bound(q, step), clearance.SLACK * d.module + full.excess
+    keep = clearance.candidates(each, centre, speed * step / 2 + slack)
     assert keep.sum() < len(outline)
     wg = wave_generator(d)
-    whole = clearance._refined(full, outline, wg, phi[centre], step)
-    pruned = clearance._refined(full, outline[keep], wg, phi[centre], step)
-    assert np.array_equal(whole[0], pruned[0]) and np.array_equal(whole[1], pruned[1])
+    lo = np.maximum(phi[centre] - step, -np.pi / 2)
+    hi = np.minimum(phi[centre] + step, np.pi / 2)
+    f, x = envelope.scan_max(lambda p: -clearance.smallest(full, outline, wg, p), lo, hi,
+                             clearance.SCAN, clearance.REFINE_ITERATIONS)
+    value, where = clearance._refined(full, outline[keep], wg, phi[centre], step, speed, slack)
+    assert value == -f.max() and where == pytest.approx(x[np.argmax(f)], abs=1e-12)
 
 
 @settings(max_examples=25, deadline=None)
