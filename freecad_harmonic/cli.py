@@ -194,6 +194,7 @@ def _inputs(args, data):
 
 def cmd_envelope(args):
     from .core import run_design
+    from .core.pipeline import band_line
     from .report import files, outputs
 
     data, _ = design_from_args(args)
@@ -231,15 +232,8 @@ def cmd_envelope(args):
             for name, g in gauge))
     band = f.get("band")
     if band:
-        def end(e):
-            if e["refused"]:
-                return f"at {e['omega_star']:.4g} refused ({e['refused']})"
-            c = e["min_clearance"] * 1e3
-            return (f"at {e['omega_star']:.4g} " + (f"{-c:.3g} µm into it" if c < 0 else f"{c:.3g} µm clear")
-                    + f", {e['teeth_in_contact']:.1f} tooth pairs, meshing depth {e['meshing_depth'] * 1e3:.1f} µm")
         print(f"omega* band (wave generator -+{band['band']:.0%}, against the circular spline as built): "
-              + "; ".join(end(e) for e in band["ends"])
-              + f" (profile tolerance {f['workshop']['profile_tolerance'] * 1e3:.3g} µm)")
+              + band_line(band) + f" (profile tolerance {f['workshop']['profile_tolerance'] * 1e3:.3g} µm)")
     for row in f.get("sections", []):
         print(f"  section {row['index']}: z = {row['z']:.3f} mm, omega* = {row['omega_star']:.4f}, "
               f"min clearance {row['min_clearance'] * 1e3:.3f} µm, meshing depth {row['meshing_depth'] * 1e3:.1f} µm, "

@@ -21,6 +21,7 @@ from ..core import Design, DesignError, bodydims, flexspline, load, pancake, rat
 from ..core.design import face_width
 from ..core.flexspline import output_turn
 from ..core.kinematics import CAMS, ROLLING, wave_generator
+from ..core.pipeline import band_line
 from ..core.thinring import ANGLED
 from . import bodies, flexbody, hooks, interference, schema, shapes
 from .children import adopt_all, body, set_body
@@ -341,6 +342,10 @@ class HarmonicDrive:
         obj.Verdict = verdict.overall
         obj.Findings = [finding.text for finding in verdict.findings] or ["none: every figure within its threshold"]
         obj.TeethInContact = float(f["teeth_in_contact"])
+        band = f.get("band")
+        obj.OmegaBandMesh = (band_line(band) if band else
+                             "not computed: OmegaBand is 0" if d.omega_band == 0 else
+                             "not computed: a cup's or hat's sections take its place")
         load_note = self._load(obj, result, outer)
         note = "; ".join(n for n in (note, load_note) if n)
         obj.Status = "ok" + (f"; {note}" if note else "")

@@ -128,6 +128,10 @@ RESULTS = [
     ("Findings", "App::PropertyStringList", "Results",
      "each finding: the figure, its value and the threshold it was held to"),
     ("TeethInContact", "App::PropertyFloat", "Results", "tooth pairs in contact (weaker flank, both waves)"),
+    ("OmegaBandMesh", "App::PropertyString", "Results",
+     "the flexspline at omega* (1 -+ OmegaBand), the wave generator's tolerance, against the circular spline as "
+     "built: each end's smallest clearance, tooth pairs and meshing depth (a ring body; a cup or hat has its "
+     "sections instead)"),
     ("CircularSplineVolume", "App::PropertyVolume", "Results",
      "circular-spline volume: section area by Gauss-Legendre on every knot span x face "
      "width (OCC's Shape.Volume integrates a face of many spans with a fixed rule)"),

@@ -288,6 +288,19 @@ def _band(result):
             "refused": next((e["refused"] for e in ends if e["refused"]), None)}
 
 
+def band_line(band):
+    """The omega* band (figures["band"]) in words, one clause an end: its omega*, how
+    far it comes into the circular spline as built or stays clear of it (µm), its
+    tooth pairs and meshing depth; or why that end was refused."""
+    def end(e):
+        if e["refused"]:
+            return f"at {e['omega_star']:.4g} refused ({e['refused']})"
+        c = e["min_clearance"] * 1e3
+        return (f"at {e['omega_star']:.4g} " + (f"{-c:.3g} µm into it" if c < 0 else f"{c:.3g} µm clear")
+                + f", {e['teeth_in_contact']:.1f} tooth pairs, meshing depth {e['meshing_depth'] * 1e3:.1f} µm")
+    return "; ".join(end(e) for e in band["ends"])
+
+
 def _run_section(design, progress=None):
     """The engine on one section (the design's own omega*); a fit that misses its band
     is tried again with more rays (MORE_RAYS); the result's design and

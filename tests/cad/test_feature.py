@@ -103,6 +103,27 @@ def test_the_pins_dimensions_are_read_only_properties(drive):
     assert drive.getEditorMode("GaugePinsCircularSpline") == ["ReadOnly"]
 
 
+def test_the_omega_band_is_a_read_only_line_of_both_ends(drive):
+    """OmegaBandMesh names each end of the band (omega* (1 -+ OmegaBand)) with its
+    clearance against the built circular spline, in µm, and its sign in words; with
+    OmegaBand 0 it says that nothing was computed, never a 0 that reads as touching."""
+    import re
+    result = drive.Proxy.result(drive)
+    d, band = result.design, result.figures["band"]
+    text = drive.OmegaBandMesh
+    assert drive.getEditorMode("OmegaBandMesh") == ["ReadOnly"]
+    clauses = text.split("; ")
+    assert len(clauses) == 2
+    for clause, factor, end in zip(clauses, (1 - d.omega_band, 1 + d.omega_band), band["ends"]):
+        omega, microns, words = re.match(r"at ([\d.]+) ([\d.]+) µm (into it|clear)", clause).groups()
+        assert float(omega) == pytest.approx(d.omega_star * factor, rel=1e-3)
+        assert float(microns) == pytest.approx(abs(end["min_clearance"]) * 1e3, rel=2e-3)
+        assert (words == "into it") == (end["min_clearance"] < 0)
+    drive.OmegaBand = 0
+    drive.recompute()
+    assert drive.OmegaBandMesh == "not computed: OmegaBand is 0"
+
+
 def test_tooth_count_from_faces(drive):
     """Flank faces (neither planar nor cylindrical) fall into Z_R equal groups by angle."""
     z = drive.ZCircular

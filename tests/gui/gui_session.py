@@ -20,8 +20,13 @@ sys.excepthook = lambda t, v, tb: errors.append("".join(traceback.format_excepti
 report = {"errors": errors, "steps": [], "freecad_version": ".".join(App.Version()[:2])}
 
 
+START = time.perf_counter()
+
+
 def step(name):
+    """Mark a step done: its name, and the seconds since the session began (report["at_s"])."""
     report["steps"].append(name)
+    report.setdefault("at_s", []).append(round(time.perf_counter() - START, 2))
     QtGui.QApplication.processEvents()
 
 
