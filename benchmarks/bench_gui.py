@@ -1,4 +1,6 @@
-"""GUI benchmark, run inside FreeCAD (bash benchmarks/bench_gui.sh does the set-up):
+"""GUI benchmark, run inside FreeCAD (bash benchmarks/bench_gui.sh does the set-up): creating
+the default drive, a recompute with nothing changed, omega* edits with the drive shown, the
+task panel's OK;
 the task panel's live preview (edit to updated preview, including the engine and the
 matplotlib redraw) and the meshing animation's frame rate, on the default design."""
 import os
@@ -60,8 +62,32 @@ def main():
     try:
         Gui.activateWorkbench("HarmonicDriveWorkbench")
         doc = App.newDocument("bench")
+        t = time.perf_counter()
         Gui.runCommand("HarmonicDrive_Create")
+        QtGui.QApplication.processEvents()
+        out(f"create the default drive: {time.perf_counter() - t:.2f} s")
         drive = doc.getObject("HarmonicDrive")
+        t = time.perf_counter()
+        doc.recompute()
+        out(f"recompute with nothing changed: {(time.perf_counter() - t) * 1e3:.1f} ms")
+        edits = []
+        for omega in (1.2, 1.0, 1.2, 1.0):
+            drive.OmegaStar = omega
+            t = time.perf_counter()
+            doc.recompute()
+            QtGui.QApplication.processEvents()
+            edits.append(time.perf_counter() - t)
+        out("omega* edit, drive shown (4 edits): " + ", ".join(f"{e:.2f}" for e in edits) + " s")
+        Gui.Selection.addSelection(drive)
+        Gui.runCommand("HarmonicDrive_Edit")
+        panel = drive.ViewObject.Proxy.panel
+        panel.set_field("OmegaStar", 1.1)
+        panel.refresh()
+        t = time.perf_counter()
+        panel.accept()
+        QtGui.QApplication.processEvents()
+        out(f"task-panel OK after an omega* edit: {time.perf_counter() - t:.2f} s")
+        Gui.Selection.clearSelection()
         Gui.Selection.addSelection(drive)
         Gui.runCommand("HarmonicDrive_Edit")
         panel = drive.ViewObject.Proxy.panel

@@ -10,6 +10,22 @@ from .commands import ICONS
 
 COLORS = {"drive": (0.55, 0.60, 0.68), "FlexsplineBody": (0.85, 0.55, 0.20),
           "WaveGeneratorBody": (0.35, 0.55, 0.35)}
+#: the display's angular deflection (deg) for the drive and its bodies. FreeCAD's
+#: default, 28.65, makes OCC's display mesh of the toothed solids take seconds at every
+#: edit: the default drive's omega* edit in the GUI took 4.6 to 12.8 s at 28.65 deg,
+#: 1.6 to 1.7 s at 45 (2.1 s with the drive hidden), FreeCAD 0.20 under Xvfb,
+#: 2026-12-24. The chord deviation (the Deviation property) still bounds the mesh, and
+#: the teeth look the same (docs/BENCHMARKS.md).
+DISPLAY_ANGLE = 45.0
+#: FreeCAD's own default: a value still at it is raised to DISPLAY_ANGLE, one the user
+#: chose is kept
+FREECAD_ANGLE = 28.65
+
+
+def coarse_angle(vobj):
+    """Raise a view object's angular deflection from FreeCAD's default to DISPLAY_ANGLE."""
+    if hasattr(vobj, "AngularDeflection") and abs(float(vobj.AngularDeflection) - FREECAD_ANGLE) < 0.01:
+        vobj.AngularDeflection = DISPLAY_ANGLE
 
 
 def matte(vobj):
@@ -32,10 +48,12 @@ class ViewProviderHarmonicDrive(Stateless):
     def __init__(self, vobj):
         vobj.Proxy = self
         vobj.ShapeColor = COLORS["drive"]
+        coarse_angle(vobj)
         matte(vobj)
 
     def attach(self, vobj):
         self.Object = vobj.Object
+        coarse_angle(vobj)  # files saved before DISPLAY_ANGLE too
 
     def getIcon(self):
         obj = getattr(self, "Object", None)
@@ -49,6 +67,7 @@ class ViewProviderHarmonicDrive(Stateless):
             child = obj.Document.getObject(getattr(obj, prop) or "")
             if child is not None and child.ViewObject is not None:
                 child.ViewObject.ShapeColor = COLORS[prop]
+                coarse_angle(child.ViewObject)
                 matte(child.ViewObject)
 
     def onChanged(self, vobj, prop):

@@ -231,6 +231,13 @@ def test_a_saved_drive_reopens_live_and_in_its_colour(session):
     assert non_background(session["view_reopened"]) > 0.02
 
 
+def test_the_drive_is_displayed_at_the_coarser_angle(session):
+    """The drive's display mesh takes DISPLAY_ANGLE (FreeCAD's default 28.65 deg made
+    every edit seconds longer), and only where FreeCAD's default stood."""
+    from freecad_harmonic.gui.viewprovider import DISPLAY_ANGLE
+    assert session["angular_deflection"] == pytest.approx(DISPLAY_ANGLE, abs=1e-3)
+
+
 def test_the_new_drive_is_in_view(session):
     """After the Harmonic drive command the 3D view shows the drive fitted (its
     picture spans most of the view), before anything else touches the view."""
