@@ -73,7 +73,8 @@ def main():
         Gui.ActiveDocument.ActiveView.saveImage(report["view_created"], 600, 450, "White")
         doc.recompute()
         report["v0"] = drive.Shape.Volume
-        report["angular_deflection"] = float(drive.ViewObject.AngularDeflection)
+        from freecad_harmonic.gui.viewprovider import DISPLAY_ANGLE
+        report["angular_deflection"] = (float(drive.ViewObject.AngularDeflection), DISPLAY_ANGLE)
         report["view_drive"] = shot3d("view_drive.png")
         step("create")
         # a bad value as the property editor sets it: one line, the error icon, the shape kept

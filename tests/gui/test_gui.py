@@ -234,8 +234,8 @@ def test_a_saved_drive_reopens_live_and_in_its_colour(session):
 def test_the_drive_is_displayed_at_the_coarser_angle(session):
     """The drive's display mesh takes DISPLAY_ANGLE (FreeCAD's default 28.65 deg made
     every edit seconds longer), and only where FreeCAD's default stood."""
-    from freecad_harmonic.gui.viewprovider import DISPLAY_ANGLE
-    assert session["angular_deflection"] == pytest.approx(DISPLAY_ANGLE, abs=1e-3)
+    shown, wanted = session["angular_deflection"]  # the GUI module is imported inside FreeCAD only
+    assert wanted > 28.65 and shown == pytest.approx(wanted, abs=1e-3)
 
 
 def test_the_new_drive_is_in_view(session):
