@@ -253,7 +253,8 @@ def sampled(curves, q, slack, every=COARSE):
 
         c_v(i) >= max(c_v(j0) - |q_v(i) - q_v(j0)|, c_v(j1) - |q_v(i) - q_v(j1)|) - slack
 
-    (``slack``, mm: the sign's own tolerance, see SLACK), and c(i) is at most the
+    (``slack``, mm: how far the measured distance may depart from 1-Lipschitz, the
+    sweep's Curves.excess plus the sign's tolerance SLACK), and c(i) is at most the
     measured c of the vertices smallest at j0 and j1. Only the vertices whose bound
     does not exceed that are measured at i; the others cannot be the smallest.
     ``bounds`` holds c_v(i) where measured and the lower bound elsewhere. On the
