@@ -129,10 +129,12 @@ def solid_problem(shape, count=1):
         return "its solid is not valid (OCC's check): the dimensions leave no proper body"
     if not shape.Solids or (count is not None and len(shape.Solids) != count):
         return f"it is {len(shape.Solids)} solids, not {count or 'at least one'}"
-    if any(not s.Volume > 0 for s in shape.Solids):
+    volumes = [s.Volume for s in shape.Solids]  # OCC integrates each: 0.13 s on the default ring
+    if any(not v > 0 for v in volumes):
         return "one of its solids has no volume"
-    if not shape.Volume > 0:
-        return f"its volume is {shape.Volume:.4g} mm^3"
+    total = volumes[0] if shape.ShapeType == "Solid" else shape.Volume  # a solid's is the one above
+    if not total > 0:
+        return f"its volume is {total:.4g} mm^3"
     return None
 
 
