@@ -287,8 +287,6 @@ def _edge_green(edge, xg, wg):
     poles (w x, w y, w); x = X / W, x' = (X' - x W') / W): 3.5 times faster than OCC
     point by point, the same to 2e-14 on the default circular spline's 1011 edges; other
     curves (lines, arcs, periodic splines) point by point."""
-    import numpy as np
-
     u0, u1 = edge.ParameterRange
     curve = edge.Curve
     if getattr(curve, "TypeId", "") == "Part::GeomBSplineCurve" and not curve.isPeriodic():

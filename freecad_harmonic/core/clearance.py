@@ -171,7 +171,7 @@ def sweep(design, outline, curves, steps=None, refine=True, corners=None):
     step = phi[1] - phi[0]
     q, shape = placed(outline, wg, phi)
     q = q.reshape(shape + (2,))  # (p, n, 2): every vertex at every sample
-    reach = speed_bound(q, step) * step  # how far a vertex moves in one step, at most
+    speed = speed_bound(q, step)  # mm/rad: no vertex moves faster
     slack = SLACK * design.module + curves.full.excess
     found = []
     for side in flanks(outline, design.r_m, corners):
@@ -189,8 +189,8 @@ def sweep(design, outline, curves, steps=None, refine=True, corners=None):
     worst, at = float(both.min()), float(phi[int(np.argmin(both))])
     if refine:
         centre = np.argsort(both)[:REFINED]
-        keep = candidates(bound, centre, reach / 2 + slack)
-        value, where = _refined(full, outline[keep], wg, phi[centre], step, reach / step, slack)
+        keep = candidates(bound, centre, speed * step / 2 + slack)
+        value, where = _refined(full, outline[keep], wg, phi[centre], step, speed, slack)
         if value < worst:
             worst, at = value, where
     theta = float(smallest(full, outline, wg, at, where=True)[1][0])

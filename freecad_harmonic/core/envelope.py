@@ -266,14 +266,12 @@ def golden_max(value, a, b, iterations=GOLDEN_ITERATIONS):
 SCAN = 24
 
 
-def scan_max(value, a, b, scan=SCAN, iterations=GOLDEN_ITERATIONS, flat=False):
+def scan_max(value, a, b, scan=SCAN, iterations=GOLDEN_ITERATIONS):
     """Largest value of ``value(x)`` on each bracket [a, b]: ``scan`` + 1 uniform
-    samples, then :func:`golden_max` over the samples either side of the best.
-    ``flat``: ``value`` takes any 1-D array of x (not only one x per bracket), and the
-    scan is one call."""
+    samples, then :func:`golden_max` over the samples either side of the best."""
     t = np.linspace(0.0, 1.0, scan + 1)
     x = a[None, :] + (b - a)[None, :] * t[:, None]
-    f = value(x.ravel()).reshape(x.shape) if flat else np.array([value(row) for row in x])
+    f = np.array([value(row) for row in x])
     j = np.argmax(f, axis=0)
     cols = np.arange(len(a))
     lo, hi = x[np.maximum(j - 1, 0), cols], x[np.minimum(j + 1, scan), cols]
