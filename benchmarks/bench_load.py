@@ -32,6 +32,9 @@ def main():
           f"{median_time(lambda: load.transmission_error(d, r.outline, curves, 30000.0), 3):.2f} s")
     print(f"transmission error, 181 positions: "
           f"{median_time(lambda: load.transmission_error(d, r.outline, curves, 30000.0, count=181), 1):.2f} s")
+    arcsec = np.degrees(load.transmission_error(d, r.outline, curves, 30000.0, count=181)[1]) * 3600
+    print(f"   its peak to peak {np.ptp(arcsec):.4f} arcsec, the largest step between two neighbouring "
+          f"positions {np.abs(np.diff(arcsec)).max():.4f} arcsec (a contact that jumps shows as a step)")
     held = bearing.of(d)
     print(f"bearing's give at W = 400 N (ball loads by Newton's method, both ball positions): "
           f"{median_ms(lambda: bearing.give(held, 400.0), 21):.2f} ms; the same ball loads by L-BFGS-B on the "
@@ -53,6 +56,8 @@ def main():
           f"{median_time(lambda: load.torque_curve(five.design, five.outline, fc, torques, 0.0, sections), 3):.3f} s")
     print(f"cup of 5 sections, transmission error at 61 positions: "
           f"{median_time(lambda: load.transmission_error(five.design, five.outline, fc, 30000.0, sections=sections), 1):.2f} s")
+    print(f"cup of 5 sections, transmission error at 181 positions: "
+          f"{median_time(lambda: load.transmission_error(five.design, five.outline, fc, 30000.0, count=181, sections=sections), 1):.2f} s")
     try:
         from freecad_harmonic.cad import fem_checks
     except ImportError:

@@ -455,14 +455,14 @@ def _fem_checks(result, mesh, outer, settings):
     root = [c["root_stress"]["formula"] / c["root_stress"]["fem"] for c in teeth[1:]]
     checks["tooth_flank"] = {"height_mm": [c["height_mm"] for c in teeth[1:]], "fem": [c["fem"] for c in teeth[1:]],
                              "formula": [c["formula"] for c in teeth[1:]], "formula_over_fem": flank,
+                             "root_stress_fem": [c["root_stress"]["fem"] for c in teeth[1:]],
                              "root_stress_formula_over_fem": root}
     print(f"FEM check, tooth over the loaded flank ({heights[1]:.3g} to {heights[-1]:.3g} mm above the root, "
           f"{FLANK_HEIGHTS} heights): closed formula {(min(flank) - 1) * 100:+.1f} to {(max(flank) - 1) * 100:+.1f} %; "
           f"its root stress {(min(root) - 1) * 100:+.1f} to {(max(root) - 1) * 100:+.1f} %")
     # the fatigue limit again with CalculiX's root stress: each pair's per newton from the
     # flank's heights (linear between them, the nearest beyond)
-    along = np.array([c["height_mm"] for c in teeth[1:]])
-    per_newton = np.interp(mesh.pairs.height, along, [c["root_stress"]["fem"] for c in teeth[1:]])
+    per_newton = mesh.root_at(checks["tooth_flank"]["height_mm"], checks["tooth_flank"]["root_stress_fem"])
     fem_limit, formula_limit = mesh.fatigue_limit(per_newton), mesh.fatigue_limit()
     checks["fatigue"] = {"fem_Nm": fem_limit / 1e3 if fem_limit is not None else None,
                          "formula_Nm": formula_limit / 1e3 if formula_limit is not None else None}
@@ -497,11 +497,17 @@ def cmd_load(args):
     te_torque = args.te_torque * 1e3 if args.te_torque is not None else t2
     staging = outputs.Staging(args.out, _inputs(args, data))
     result = run_design(design)
+    checks = mesh = None
+    if args.fem_check:  # first, so that a custom tooth's fatigue limit can take CalculiX's root stress
+        mesh = load_report.mesh_at(result, args.psi or 0.0, settings, outer)
+        checks = _fem_checks(result, mesh, outer, settings)
+        if "fatigue" in mesh.unchecked():  # the closed form cannot vouch for it here
+            mesh.take_root_stress(checks["tooth_flank"]["height_mm"], checks["tooth_flank"]["root_stress_fem"])
     run = load_report.build(design, result, torques, args.psi or 0.0, t1, t2, te_torque, settings, outer,
-                            args.required * 1e3 if args.required is not None else None)
+                            args.required * 1e3 if args.required is not None else None, mesh)
     report = run.report
-    if args.fem_check:
-        report["fem_checks"] = _fem_checks(result, run.mesh, outer, settings)
+    if checks is not None:
+        report["fem_checks"] = checks
     with staging as tmp:
         files.write_json(os.path.join(tmp, "report.json"), report)
         load_plots.load_figure(result.design, run.curve, run.stiffness, run.te, os.path.join(tmp, "load.png"))

@@ -78,15 +78,20 @@ def minimax(terms, fem):
     return res.x[:k], res.x[k]
 
 
-def main():
+def gathered(points, fit, check):
+    """(points of each design of ``fit``, of each of ``check``), on every core."""
     with ProcessPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-        fit_rows = list(pool.map(points, FIT))
-        check_rows = list(pool.map(points, CHECK))
+        return list(pool.map(points, fit)), list(pool.map(points, check))
 
-    def arrays(rows):
-        flat = [p for design in rows for p in design]
-        return np.array([p[0] for p in flat]), np.array([p[1] for p in flat])
 
+def arrays(rows):
+    """(formula parts (n, k), FEM figures (n,)) of every point of the designs' ``rows``."""
+    flat = [p for design in rows for p in design]
+    return np.array([p[0] for p in flat]), np.array([p[1] for p in flat])
+
+
+def main():
+    fit_rows, check_rows = gathered(points, FIT, CHECK)
     terms, fem = arrays(fit_rows)
     weights, worst = minimax(terms, fem)
     print("terms:", ", ".join(load.TOOTH_TERMS))

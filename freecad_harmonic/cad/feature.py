@@ -393,6 +393,8 @@ class HarmonicDrive:
         obj.RatedTorqueLimit = rating["limited_by"] or f"none below {ratings.CEILING / 1e3:g} N m"
         obj.RatchetingTorque = (rating["ratcheting_torque"] or 0.0) / 1e3
         obj.TorsionalStiffness = (stiffness or 0.0) / 1e3
+        obj.FatigueLimit = (rating["limits"].get("fatigue") or 0.0) / 1e3
+        obj.LoadUnchecked = [f"{name}: {why}" for name, why in rating["unchecked"].items()]
         teeth = load.per_tooth(mesh.pairs, forces)  # a cup's sections summed: one force per tooth
         obj.LoadedPairs = int((teeth > 0).sum())
         obj.MaxToothForce = float(teeth.max())

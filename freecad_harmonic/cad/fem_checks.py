@@ -19,12 +19,13 @@ core.rims): each model meshed by Gmsh and solved by CalculiX from decks written 
   contact height; the deflection along the normal of the tooth's middle at that height
   per newton, against :func:`..core.load.tooth_compliance` (bending, shear and the
   root's turn and slide on the rim as an elastic layer held below, ``depth`` = the rim
-  s). The mesh is graded: m / MESH_PER_MODULE near the loaded tooth, GRADE_FAR times
-  coarser from GRADE_REACH m; several heights share one mesh, a CalculiX step each.
-  The same steps give the tooth-root stress: the largest principal stress per newton
-  over the loaded tooth's root (below half its height, more than ROOT_CLEAR m from the
-  load's node), against :func:`..core.ratings.root_bending` (the fatigue check's
-  cantilever, 6 cos(alpha) y_c / (b s^2)).
+  s). The force presses on the right flank (along minus its outward normal), as the
+  circular spline's tooth does. The mesh is graded: m / MESH_PER_MODULE near the loaded
+  tooth, GRADE_FAR times coarser from GRADE_REACH m; several heights share one mesh, a
+  CalculiX step each. The same steps give the tooth-root stress: the largest principal
+  stress per newton over the loaded tooth's root (below half its height, more than
+  ROOT_CLEAR m from the load's node) and where it lies, against
+  :func:`..core.tooth_root.root_stress` (the fatigue check's closed form).
 
 Gmsh and CalculiX each run under a time limit (TIMEOUT s) through
 :func:`.programs.run`, killed with their children on timeout or a signal. Their
@@ -40,7 +41,7 @@ import tempfile
 
 import numpy as np
 
-from ..core import load, ratings, rims
+from ..core import load, rims, tooth_root
 from ..core.errors import DesignError
 from . import programs
 
@@ -296,8 +297,10 @@ GRADE_FAR = 4.0
 def _contact_point(o, height):
     """The point of the right flank at ``height`` above the root (interpolated on the
     outline segment that crosses that level, the one nearest the tip if several do), the
-    outward normal of that segment (unit), and where the point is: the segment's first
-    vertex k and the share t along it."""
+    outward normal of that segment (unit: the outline runs left root, tip, right root, so
+    the material lies to the right of each segment and the normal is the tangent turned
+    a quarter to the left), and where the point is: the segment's first vertex k and
+    the share t along it."""
     level = o[:, 1].min() + height
     tip = int(np.argmax(o[:, 1]))
     for k in range(tip, len(o) - 1):  # the right flank, from the tip down
@@ -305,7 +308,7 @@ def _contact_point(o, height):
         if min(y0, y1) <= level <= max(y0, y1) and y0 != y1:
             t = (level - y0) / (y1 - y0)
             tangent = o[k + 1] - o[k]
-            return o[k] + t * tangent, np.array([tangent[1], -tangent[0]]) / np.hypot(*tangent), k, t
+            return o[k] + t * tangent, np.array([-tangent[1], tangent[0]]) / np.hypot(*tangent), k, t
     raise DesignError("height", f"{height:g} mm: allowed within the tooth, 0 to {np.ptp(o[:, 1]):.4g} mm above its root")
 
 
@@ -414,21 +417,31 @@ def tooth_checks(design, outline, heights, workdir=None, material=STEEL):
     alphas = np.arccos(np.minimum(1.0, [abs(c[1][0]) for c in cases]))
     heights = np.array(heights, dtype=float)
     formulas = load.tooth_compliance(design, heights, alphas, o, material=material, depth=design.rim)
-    bending = ratings.root_bending(design, alphas, heights, design.face_width)
-    return [{"fem": -float(np.dot(u[probe][:2], normal)) / force, "formula": float(formula),
-             "height_mm": float(height), "alpha_deg": math.degrees(alpha), "elements": len(elements),
-             "load_node_off_mm": miss, "teeth": 2 * sides + 1,
-             "root_stress": {"fem": _largest_principal(sigma, clear) / force, "formula": float(bend)}}
-            for (height, normal, probe, miss, clear), u, sigma, alpha, formula, bend
-            in zip(cases, blocks, stresses, alphas, formulas, bending)]
+    bending = tooth_root.root_stress(design, alphas, heights, o)
+    out = []
+    for (height, normal, probe, miss, clear), u, sigma, alpha, formula, bend \
+            in zip(cases, blocks, stresses, alphas, formulas, bending):
+        peak, element = _largest_principal(sigma, clear)
+        at = centres[element - 1] - [axis, root]
+        out.append({"fem": -float(np.dot(u[probe][:2], normal)) / force, "formula": float(formula),
+                    "height_mm": float(height), "alpha_deg": math.degrees(alpha), "elements": len(elements),
+                    "load_node_off_mm": miss, "teeth": 2 * sides + 1,
+                    "root_stress": {"fem": peak / force, "formula": float(bend),
+                                    "at_mm": [float(at[0]), float(at[1])]}})
+    return out
 
 
 def _largest_principal(stresses, elements):
-    """The largest principal stress (MPa) over the integration points of ``elements``
-    (plane stress: (sxx + syy) / 2 + sqrt(((sxx - syy) / 2)^2 + sxy^2))."""
-    rows = np.array([v for k, points in stresses.items() if k in elements for v in points])
+    """(the largest principal stress (MPa) over the integration points of ``elements``
+    (plane stress: (sxx + syy) / 2 + sqrt(((sxx - syy) / 2)^2 + sxy^2)), the element
+    that holds it)."""
+    keys = [k for k in stresses if k in elements]
+    rows = np.array([v for k in keys for v in stresses[k]])
+    owner = np.repeat(keys, [len(stresses[k]) for k in keys])
     sxx, syy, sxy = rows.T
-    return float(np.max((sxx + syy) / 2 + np.sqrt(((sxx - syy) / 2) ** 2 + sxy ** 2)))
+    principal = (sxx + syy) / 2 + np.sqrt(((sxx - syy) / 2) ** 2 + sxy ** 2)
+    i = int(np.argmax(principal))
+    return float(principal[i]), int(owner[i])
 
 
 def _folder(workdir):

@@ -114,6 +114,12 @@ LOAD_OUTPUTS = [
      "ratcheting torque (N m): the circular spline's rim and the wave generator's bearing give way by the "
      "meshing depth"),
     ("TorsionalStiffness", "App::PropertyFloat", "mesh stiffness between 9 and 30 N m (N m/rad)"),
+    ("FatigueLimit", "App::PropertyFloat",
+     "torque (N m) at which the flexspline's Goodman factor at the tooth root falls to 1 (0: not reached, or "
+     "not checked: LoadUnchecked)"),
+    ("LoadUnchecked", "App::PropertyStringList",
+     "the limits the load analysis cannot vouch for on this drive, each with why (a custom tooth's fatigue, "
+     "the contact limit of a material other than steel)"),
     ("LoadedPairs", "App::PropertyInteger", "tooth pairs carrying load at LoadTorque"),
     ("MaxToothForce", "App::PropertyFloat", "largest tooth-pair force at LoadTorque (N)"),
     ("MaxContactPressure", "App::PropertyFloat", "largest Hertz contact pressure at LoadTorque (MPa)"),

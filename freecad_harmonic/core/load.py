@@ -6,9 +6,11 @@ k around the whole circumference sits at its own wave-generator angle phi_k
 (2 pi k / Z_F - s, taken into the wave [-pi/2, pi/2)). From the exact geometry
 (:mod:`.clearance`: the tooth placed by the kinematics against the final curves):
 
-- g_k: the initial gap of its loaded flank (the right flank for T > 0, the left one for
-  T < 0) to the circular spline's working flank, the normal distance (mm);
-- n_k: the contact normal there (from the tooth point to the nearest curve point), and
+- the contact point q_k of its loaded side (the right side for T > 0, the left one for
+  T < 0; tip rounding and root fillet included): the point that the twist closes first,
+  the smallest g(q) / a(q) over the side (:func:`pairs_at`);
+- g_k: its initial gap to the circular spline's final curves, the normal distance (mm);
+- n_k: the curves' normal at the nearest point (turning continuously along them), and
   the lever arm a_k = (q_k x n_k)_z (mm): a twist theta of the flexspline about the axis
   moves the tooth point q_k along n_k by a_k theta.
 
@@ -37,17 +39,17 @@ import functools
 from collections import namedtuple
 
 import numpy as np
-from scipy.spatial import cKDTree
 from scipy.special import j0
 
 from . import rims
-from .clearance import flanks, placed
+from .clearance import SLACK, flank_sampled, place_each, placed
+from .envelope import golden_max
 from .errors import DesignError
 from .kinematics import wave_generator
 from .material import STEEL  # (E N/mm^2, nu) of the default material
 
-Pairs = namedtuple("Pairs", "phi gap arm alpha height radial kappa width section",
-                   defaults=(None, None, None, None))
+Pairs = namedtuple("Pairs", "phi gap arm alpha height radial kappa width section reach",
+                   defaults=(None, None, None, None, None))
 """Per flexspline tooth (arrays of Z_F): its wave-generator angle phi (rad), gap (mm),
 lever arm (mm), the normal's angle alpha to the tooth's tangential direction (rad),
 the contact height above the flexspline root (mm), the normal's outward radial share
@@ -56,7 +58,8 @@ and the relative curvature kappa = kappa_F + kappa_C (1/mm; each convex positive
 the flexspline flank and the circular-spline flank at the contact; width: the face
 width each pair carries (mm) and section: its section's index (0 rear), for a drive
 loaded over several sections (:class:`Section`; then the arrays are per section, one
-block of Z_F after another)."""
+block of Z_F after another); reach: the twist (rad, one per pair) up to which every
+pair's contact is the one the twist closes first (:func:`pairs_at`), None: any."""
 
 Section = namedtuple("Section", "design outline width")
 """One axial section of the face width as built: its single-section design (its own
@@ -77,56 +80,176 @@ DENSE = 0.02
 _trapezoid = getattr(np, "trapezoid", None) or np.trapz
 
 
-def densified(outline, step):
+def densified(outline, step, where=False):
     """The outline with every segment longer than ``step`` (mm) split evenly (a polyline
-    tooth of a few corner points has no vertex on its flanks otherwise)."""
+    tooth of a few corner points has no vertex on its flanks otherwise). With
+    ``where``, also (k, t): each point lies on the given outline's segment k at its
+    parameter t in [0, 1] (t = 0 on vertex k)."""
     o = np.asarray(outline, dtype=float)
     length = np.hypot(*np.diff(o, axis=0).T)
     parts = np.maximum(1, np.ceil(length / step).astype(int))
-    if parts.max() == 1:
-        return o
-    out = [o[:1]]
-    for a, b, n in zip(o[:-1], o[1:], parts):
-        t = np.arange(1, n + 1)[:, None] / n
-        out.append(a + t * (b - a))
-    return np.vstack(out)
+    seg = np.repeat(np.arange(len(o) - 1), parts)
+    t = np.concatenate([np.arange(1, n + 1) / n for n in parts])
+    seg, t = np.r_[0, seg], np.r_[0.0, t]
+    out = o if parts.max() == 1 else np.vstack([o[:1]] + [a + (np.arange(1, n + 1)[:, None] / n) * (b - a)
+                                                           for a, b, n in zip(o[:-1], o[1:], parts)])
+    return (out, (seg, t)) if where else out
 
 
-def pairs_at(design, outline, curves, progress=0.0, flank="right"):
+#: pairs_at finds each pair's first contact exactly for twists up to this (rad, 6.9
+#: arcmin; a drive twists some 1e-4 to 1e-3 rad at its rated torque): the teeth that
+#: cannot close by then are not searched further; a load that twists the mesh beyond
+#: it is solved again with every tooth searched (:class:`Unreached`)
+REACH = 2e-3
+
+
+def pairs_at(design, outline, curves, progress=0.0, flank="right", reach=REACH):
     """The :class:`Pairs` of every flexspline tooth at wave-generator progress s (rad)
-    for the loaded flank ``flank``; ``curves``: working clearance.Curves."""
+    for the loaded flank ``flank``; ``curves``: clearance.Curves, whose whole profile
+    (tip lands and fillets included: a flank that touches them there is loaded as
+    well) gives the gaps, nearest points and normals. Each pair's contact is the point
+    of the tooth's loaded side that the twist closes first (:func:`_closing_vertex`,
+    :func:`_contact`), exact for every pair that closes within ``reach`` (rad).
+    ``progress`` an array (P,): every tooth at each, in one search, the arrays P blocks
+    of Z_F (:func:`meshes_over`)."""
+    curves = getattr(curves, "full", curves)
     z = design.z_flex
     k = np.arange(z)
-    phi = 2 * np.pi * k / z - progress
-    phi = (phi + np.pi / 2) % np.pi - np.pi / 2  # the wave each tooth is in
+    phi = (2 * np.pi * k / z)[None, :] - np.atleast_1d(np.asarray(progress, dtype=float))[:, None]
+    phi = ((phi + np.pi / 2) % np.pi - np.pi / 2).ravel()  # the wave each tooth is in
+    z = len(phi)  # pairs: Z_F per progress
     wg = wave_generator(design)
     original = np.asarray(outline, dtype=float)
-    outline = densified(original, DENSE * design.module)
-    left, right = flanks(outline, design.r_m)
+    outline, (seg, par) = densified(original, DENSE * design.module, where=True)
+    left, right = halves(outline, design.r_m)
     side = right if flank == "right" else left
     pts = outline[side]
     pose = wg.pose(phi)
     q, shape = placed(pts, wg, phi)
-    dist, near = curves.nearest(q)
-    dist, near, q = dist.reshape(shape), near.reshape(shape + (2,)), q.reshape(shape + (2,))
-    j = np.argmin(dist, axis=1)
-    rows = np.arange(z)
-    qk, pk = q[rows, j], near[rows, j]
-    n = pk - qk
-    length = np.hypot(*n.T)
-    # at contact (no gap) the normal is the curve's: from the tooth outward, radially as a fallback
-    radial = qk / np.hypot(*qk.T)[:, None]
-    n = np.where(length[:, None] > 1e-12, n / np.maximum(length, 1e-300)[:, None], radial)
-    arm = np.abs(qk[:, 0] * n[:, 1] - qk[:, 1] * n[:, 0])
+    q = q.reshape(shape + (2,))
+    # each tooth's flank vertex nearest the curves (the teeth taken in order of phi as
+    # the samples of a sweep, pruned by clearance.flank_sampled: bitwise the smallest
+    # over every vertex), then the vertex that the twist brings into contact first
+    order = np.argsort(phi, kind="stable")
+    inside = curves.inside(q.reshape(-1, 2)).reshape(shape)
+    j, floor = np.empty(z, dtype=int), np.empty(shape)
+    _, j[order], floor[order] = flank_sampled(curves, q[order], inside[order], SLACK * design.module, bounds=True)
+    sense = -1.0 if flank == "right" else 1.0  # the twist of a positive torque closes the right flanks
+    j = _closing_vertex(curves, q, j, floor, sense, reach)
+    at, (gap, pk, n, arm, _) = _contact(curves, pts, pose, j, sense, reach)
+    contact = _along(pts, at)  # in the tooth frame
+    qk = place_each(contact, pose)
     tangential = np.column_stack([np.cos(pose.psi), -np.sin(pose.psi)])  # the tooth frame's +x, placed
     alpha = np.arccos(np.clip(np.abs(np.einsum("ij,ij->i", n, tangential)), 0.0, 1.0))
     r_root = np.hypot(outline[:, 0], outline[:, 1] + design.r_m).min()
-    height = np.hypot(pts[j, 0], pts[j, 1] + design.r_m) - r_root
+    height = np.hypot(contact[:, 0], contact[:, 1] + design.r_m) - r_root
     radial = np.einsum("ij,ij->i", n, qk) / np.hypot(*qk.T)
-    # the flank's curvature on the outline as given (a split segment would put its turn into one vertex)
-    vertex = cKDTree(original).query(outline[side[j]])[1]
-    kappa = _convex_curvature(original, vertex) + _curve_curvature(getattr(curves, "full", curves), pk)
-    return Pairs(phi, np.maximum(dist[rows, j], 0.0), arm, alpha, np.maximum(height, 0.0), radial, kappa)
+    # the flank's curvature on the outline as given (a split segment would put its turn
+    # into one vertex): at its vertices, and between them linearly along the outline
+    # (a point midway between two vertices takes neither's alone: which one is nearer
+    # would be decided by rounding)
+    bend = _convex_curvature(original, np.arange(len(original)))
+    where = _along((seg + par)[side][:, None], at)[:, 0]  # the given outline's vertex index, fractional
+    k = np.minimum(np.floor(where).astype(int), len(original) - 2)
+    t = where - k
+    kappa = (1 - t) * bend[k] + t * bend[k + 1] + _curve_curvature(curves, pk)
+    return Pairs(phi, np.maximum(gap, 0.0), arm, alpha, np.maximum(height, 0.0), radial, kappa,
+                 reach=np.full(z, float(reach)))
+
+
+def halves(outline, r_m):
+    """(left, right) index arrays of an outline's two sides, split at its tip (the
+    vertex farthest from the flexspline centre), each whole from the tip to its root
+    end: any point of a side may carry a pair's load, the tip's rounding and the root
+    fillet included; which one does is the one the twist closes first."""
+    r = np.hypot(outline[:, 0], outline[:, 1] + r_m)
+    tip = int(np.argmax(r))
+    return np.arange(tip + 1), np.arange(tip, len(outline))
+
+
+def _along(points, at):
+    """Points (z, d) at fractional positions ``at`` (z,) along the rows of ``points``
+    (n, d): linear between neighbouring rows."""
+    v = np.clip(np.floor(at).astype(int), 0, len(points) - 2)
+    f = (at - v)[:, None]
+    return points[v] + f * (points[v + 1] - points[v]) if len(points) > 1 else points[np.zeros(len(at), int)]
+
+
+def _approach(curves, q, sense):
+    """(gap, foot, normal, arm, closing) of placed flank points q (m, 2): the signed
+    distance to the curves (the whole profile; negative inside the circular spline),
+    its nearest point, the normal there into the circular spline
+    (:meth:`.clearance.Curves.normal`: it turns continuously along the curves), the
+    lever arm a = sense (q x n) of the twist that closes this side (mm; a <= 0: the
+    twist opens it) and the twist that closes the gap, gap / a (rad; inf where a <= 0)."""
+    gap, foot, n = curves.normal(q)
+    arm = sense * (q[:, 0] * n[:, 1] - q[:, 1] * n[:, 0])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        closing = np.where(arm > 0, gap / np.where(arm > 0, arm, 1.0), np.inf)
+    return gap, foot, n, arm, closing
+
+
+def _closing_vertex(curves, q, j, floor, sense, reach=np.inf):
+    """Each tooth's flank vertex (z,) that the twist brings into contact first: the
+    smallest closing twist gap / a over the flank (:func:`_approach`), from the vertex
+    j nearest the curves and the lower bounds ``floor`` (z, n) of every vertex's gap.
+    a <= |q|, so a vertex whose floor exceeds the best closing twist times |q| cannot
+    close sooner and is not measured. The nearest vertex is not always the one: near
+    the tip the nearest point of the curves can lie straight out from the axis (a
+    lever arm of 0.07 mm against 19.9 on the flank of the same tooth). Only twists up
+    to ``reach`` (rad) are searched: a tooth whose vertices cannot close by then keeps
+    a vertex that closes later, which carries nothing below it."""
+    z = len(j)
+    rows = np.arange(z)
+    best = _approach(curves, q[rows, j], sense)[4]
+    limit = np.clip(best, 0.0, reach)  # a negative closing twist needs a negative gap
+    cand = floor <= limit[:, None] * np.hypot(q[..., 0], q[..., 1])
+    cand[rows, j] = False
+    ri, vi = np.nonzero(cand)
+    if len(ri):
+        tau = _approach(curves, q[ri, vi], sense)[4]
+        better = np.full(z, np.inf)
+        np.minimum.at(better, ri, tau)
+        win = tau == better[ri]
+        first = np.full(z, np.iinfo(np.int64).min)
+        np.maximum.at(first, ri[win], -vi[win])  # minus the lowest vertex index among equals
+        take = better < best
+        j = np.where(take, -first, j)
+    return j
+
+
+#: golden-section steps of a pair's contact between the vertices either side of its
+#: vertex (two segments, about 2 DENSE m, narrowed 0.618^16 = 4.5e-4 times: 4 nm on the
+#: default)
+CONTACT_ITERATIONS = 16
+
+
+def _contact(curves, pts, pose, j, sense, reach=np.inf):
+    """(at, (gap, foot, normal, arm, closing)): each tooth's contact along its side's
+    vertices ``pts`` (n, 2) placed at ``pose`` (z,), from its vertex j (z,) of the
+    smallest closing twist: the smallest closing twist between the vertices j - 1 and
+    j + 1 by golden section (``at``: the position as a fractional vertex index), taken
+    where it is smaller than at j itself. Between two vertices the contact so moves
+    continuously as the wave generator turns; a vertex alone would jump from one to
+    the next (the contact height by a vertex spacing, DENSE m, and the loaded twist
+    with it: 0.28 against 0.03 arcsec of transmission error on the default). Teeth
+    whose vertex closes only beyond ``reach`` (rad) keep it: they carry nothing below."""
+    n = len(pts)
+    at = j.astype(float)
+    vertex = _approach(curves, place_each(pts[j], pose), sense)
+    near = vertex[4] < reach
+    if near.any():
+        sub = type(pose)(*[np.asarray(v)[near] for v in pose])
+        jn = j[near]
+        lo, hi = np.maximum(jn - 1, 0).astype(float), np.minimum(jn + 1, n - 1).astype(float)
+
+        def minus_closing(x):
+            return -_approach(curves, place_each(_along(pts, x), sub), sense)[4]
+
+        f, x = golden_max(minus_closing, lo, hi, CONTACT_ITERATIONS)
+        at[near] = np.where(-f < vertex[4][near], x, at[near])
+    there = _approach(curves, place_each(_along(pts, at), pose), sense)
+    return at, there
 
 
 def _menger(a, b, c):
@@ -383,31 +506,32 @@ def solve(pairs, compliance, torque):
             break
     if theta is None:
         raise DesignError("torque", "no tooth pair can carry the torque: no flank comes into contact")
+    if pairs.reach is not None and theta > np.min(pairs.reach):
+        raise Unreached(theta)
     forces = np.maximum(a * theta - g, 0.0) / c
     forces[~live] = 0.0
     return float(theta), forces
 
 
+class Unreached(Exception):
+    """The twist (rad) is beyond the pairs' reach: find the pairs again with every
+    tooth searched (``reach`` inf) and solve again (:func:`torque_curve`,
+    ratings.Mesh)."""
+
+    def __init__(self, theta):
+        super().__init__(f"twist {theta:.3g} rad beyond the pairs' reach")
+        self.theta = theta
+
+
 def mesh_pairs(design, outline, curves, progress=0.0, flank="right", sections=None, material=STEEL,
-               outer_diameter=0.0):
+               outer_diameter=0.0, reach=REACH):
     """(pairs, compliance) of the whole face width: for one section (``sections``
     None) the design's pairs over its face width; for several, every section's pairs
     (:func:`pairs_at` on its own design and outline) with the compliance of its share
     of the face width, one block of Z_F after another (the flexspline's rim, the
     design's, under all of them). The sections act in parallel: one twist closes every
-    pair of every section."""
-    if not sections:
-        pairs = pairs_at(design, outline, curves, progress, flank)
-        b = design.face_width
-        pairs = pairs._replace(width=np.full(len(pairs.phi), b), section=np.zeros(len(pairs.phi), dtype=int))
-        return pairs, pair_compliance(design, pairs, b, material, outer_diameter=outer_diameter)
-    blocks, comps = [], []
-    for index, sec in enumerate(sections):
-        p = pairs_at(sec.design, sec.outline, curves, progress, flank)
-        blocks.append(p._replace(width=np.full(len(p.phi), sec.width), section=np.full(len(p.phi), index)))
-        comps.append(pair_compliance(sec.design, p, sec.width, material, sec.outline, design.rim, outer_diameter))
-    pairs = Pairs(*[np.concatenate(field) for field in zip(*blocks)])
-    return pairs, np.concatenate(comps)
+    pair of every section. ``reach``: see :func:`pairs_at`."""
+    return meshes_over(design, outline, curves, [progress], flank, sections, material, outer_diameter, reach)[0]
 
 
 def per_tooth(pairs, values):
@@ -424,14 +548,24 @@ def torque_curve(design, outline, curves, torques, progress=0.0, sections=None, 
     the face width's :class:`Section` list, see :func:`mesh_pairs`; ``material``: (E in
     MPa, nu) of both splines; ``outer_diameter``: the circular spline's, mm, 0 for the
     default)."""
-    sides = {"right" if t >= 0 else "left" for t in torques}
-    meshes = {side: mesh_pairs(design, outline, curves, progress, side, sections, material, outer_diameter)
-              for side in sides}
+    meshes = {}
+
+    def mesh(side, reach=REACH):
+        if side not in meshes or reach > meshes[side][0].reach[0]:
+            meshes[side] = mesh_pairs(design, outline, curves, progress, side, sections, material, outer_diameter,
+                                      reach)
+        return meshes[side]
+
     tube = tube_compliance(design, material)
     out = []
     for t in torques:
-        pairs, comp = meshes["right" if t >= 0 else "left"]
-        theta, forces = solve(pairs, comp, t)
+        side = "right" if t >= 0 else "left"
+        try:
+            pairs, comp = mesh(side)
+            theta, forces = solve(pairs, comp, t)
+        except Unreached:  # twisted beyond REACH: every tooth searched
+            pairs, comp = mesh(side, np.inf)
+            theta, forces = solve(pairs, comp, t)
         teeth = per_tooth(pairs, forces)
         out.append(Load(float(t), (theta + abs(t) * tube) * (1 if t >= 0 else -1), theta, forces,
                         int(np.count_nonzero(teeth > 0)), float(teeth.max()), pairs, comp))
@@ -468,17 +602,58 @@ def lost_motion(design, outline, curves, torque, progress=0.0, sections=None, ma
     return up.twist - down.twist
 
 
+#: progresses searched together by :func:`meshes_over`
+TOGETHER = 16
+
+
+def meshes_over(design, outline, curves, progress, flank="right", sections=None, material=STEEL,
+                outer_diameter=0.0, reach=REACH):
+    """:func:`mesh_pairs` at each of the wave-generator progresses ``progress`` (P,), as
+    a list of (pairs, compliance): each section's teeth at every progress found in one
+    search (:func:`pairs_at` over all of them: its pruning is tighter the closer the
+    teeth lie in phi), then split per progress."""
+    if len(progress) > TOGETHER:
+        return [m for lo in range(0, len(progress), TOGETHER)
+                for m in meshes_over(design, outline, curves, progress[lo:lo + TOGETHER], flank, sections, material,
+                                     outer_diameter, reach)]
+    z, count = design.z_flex, len(progress)
+    blocks = []  # per section: (pairs, compliance) of every progress, P blocks of Z_F
+    for index, (d, o, b) in enumerate([(design, outline, design.face_width)] if not sections
+                                      else [(s.design, s.outline, s.width) for s in sections]):
+        p = pairs_at(d, o, curves, progress, flank, reach)
+        p = p._replace(width=np.full(len(p.phi), b), section=np.full(len(p.phi), index))
+        depth = None if not sections else design.rim
+        comp = pair_compliance(d, p, b, material, o if sections else None, depth, outer_diameter)
+        blocks.append((p, comp))
+    out = []
+    for i in range(count):
+        part = slice(i * z, (i + 1) * z)
+        pairs = Pairs(*[np.concatenate([getattr(p, f)[part] for p, _ in blocks]) for f in Pairs._fields])
+        out.append((pairs, np.concatenate([c[part] for _, c in blocks])))
+    return out
+
+
 def transmission_error(design, outline, curves, torque, count=61, sections=None, material=STEEL,
                        outer_diameter=0.0):
     """The flexspline's twist (rad) at constant torque while the wave generator turns
     one mesh period: progress s = 0 .. 2 pi / Z_F (rad), after which every tooth stands
     where its neighbour stood (the ideal mesh repeats it Z_F times per turn of the
     wave generator); returns (progress, twist). Its peak to peak is the loaded
-    transmission error of the mesh (the unloaded conjugate mesh has none)."""
+    transmission error of the mesh (the unloaded conjugate mesh has none). The pairs of
+    every progress are found together (:func:`meshes_over`); a progress twisted beyond
+    REACH is solved again as :func:`torque_curve` does."""
     progress = np.linspace(0.0, 2 * np.pi / design.z_flex, count)
-    twist = np.array([torque_curve(design, outline, curves, [torque], s, sections, material, outer_diameter)[0].twist
-                      for s in progress])
-    return progress, twist
+    side = "right" if torque >= 0 else "left"
+    tube = tube_compliance(design, material)
+    twist = []
+    for s, (pairs, comp) in zip(progress, meshes_over(design, outline, curves, progress, side, sections, material,
+                                                      outer_diameter)):
+        try:
+            theta = solve(pairs, comp, torque)[0]
+        except Unreached:
+            theta = torque_curve(design, outline, curves, [torque], s, sections, material, outer_diameter)[0].mesh_twist
+        twist.append((theta + abs(torque) * tube) * (1 if torque >= 0 else -1))
+    return progress, np.array(twist)
 
 
 #: NASA SP-8007 knock-down factor for the torsional buckling of thin cylinders

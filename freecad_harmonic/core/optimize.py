@@ -206,6 +206,7 @@ class Optimum:
     evaluations: int
     seconds: float
     status: str            # converged / generations done / cancelled
+    evaluated: list = field(default_factory=list)  # each design run, in order: (goal value or None, objective)
 
     def goal_value(self, row):
         return self.problem.goal_value(row)
@@ -238,7 +239,7 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
         timed = study.check_budget(problem.design_dict(x0), problem.limits, total,
                                    runner.parallel if runner else cores(), budget)
     seen = {}  # x tuple -> (objective, row)
-    history = []
+    history, evaluated = [], []
     clock = time.perf_counter()
     state = {"evals": 0, "stopped": None, "phase": "evolution", "marks": []}
     polish_n = POLISH_PER_VARIABLE * n if polish else 0
@@ -262,6 +263,7 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
         rows = runner.map(study.evaluate, tasks, step, cancel)
         for x, row in zip(todo, rows):
             seen[x] = (problem.objective(row), row)
+            evaluated.append((problem.goal_value(row), seen[x][0]))
         state["evals"] += len(todo)
         return [seen[x][0] for x in xs]
 
@@ -316,7 +318,7 @@ def optimize(problem, runner=None, progress=None, cancel=None, popsize=POPSIZE, 
     best_x, (best_j, best_row) = ranked[0]
     candidates = [(x, j, row) for x, (j, row) in ranked[:CANDIDATES]]
     return Optimum(problem, problem.design_dict(best_x), best_row, start_row, candidates, history,
-                   state["evals"], time.perf_counter() - clock, status)
+                   state["evals"], time.perf_counter() - clock, status, evaluated)
 
 
 def _simplex(x, bounds):

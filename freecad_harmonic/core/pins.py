@@ -37,15 +37,50 @@ PIN_STEP = 0.01
 SEAT_STEPS = 400
 
 
-def _at_radius(poly, radius):
+def _at_radius(poly, radius, r=None):
     """(point, unit tangent) of the polyline where its distance from the origin first
-    reaches ``radius`` (the polyline runs across that radius)."""
-    r = np.hypot(*poly.T)
-    k = int(np.nonzero(np.diff(np.sign(r - radius)))[0][0])
-    t = (radius - r[k]) / (r[k + 1] - r[k])
-    point = poly[k] + t * (poly[k + 1] - poly[k])
-    tangent = poly[k + 1] - poly[k]
-    return point, tangent / np.hypot(*tangent)
+    reaches ``radius`` (the polyline runs across that radius); ``r``: the vertices'
+    distances, when known. ``radius`` an array (m,): (points (m, 2), tangents (m, 2))."""
+    r = np.hypot(*poly.T) if r is None else r
+    many = np.atleast_1d(np.asarray(radius, dtype=float))
+    k = _first_crossing(r, many)
+    t = (many - r[k]) / (r[k + 1] - r[k])
+    d = poly[k + 1] - poly[k]
+    point, tangent = poly[k] + t[:, None] * d, d / np.hypot(*d.T)[:, None]
+    return (point, tangent) if np.ndim(radius) else (point[0], tangent[0])
+
+
+def _first_crossing(r, radius):
+    """For each radius (m,), the first k where sign(r - radius) changes between r[k]
+    and r[k + 1]: from r[0] below it, the first vertex at or above it (the running
+    largest reaches it); from above, the first at or below it; from r[0] on it, the
+    first off it."""
+    s0 = np.sign(r[0] - radius)
+    up = np.searchsorted(np.maximum.accumulate(r), radius, side="left")  # first r[j] >= radius
+    down = np.searchsorted(-np.minimum.accumulate(r), -radius, side="left")  # first r[j] <= radius
+    off = np.argmax(r != r[0])
+    j = np.where(s0 < 0, up, np.where(s0 > 0, down, off))
+    if np.any((j <= 0) | (j >= len(r))):
+        raise IndexError("the polyline does not run across that radius")
+    return j - 1
+
+
+def _distances(points, poly):
+    """Distance (m,) of each point (m, 2) to the polyline (every segment, in numpy: the
+    seat's scan of SEAT_STEPS radii at once; brentq then refines with shapely's own
+    distance)."""
+    ax, ay = poly[:-1, 0], poly[:-1, 1]
+    bx, by = np.diff(poly[:, 0]), np.diff(poly[:, 1])
+    inv = 1.0 / np.maximum(bx * bx + by * by, 1e-300)
+    out = np.empty(len(points))
+    for lo in range(0, len(points), 128):  # 128 points x the segments at a time
+        rx = points[lo:lo + 128, 0, None] - ax
+        ry = points[lo:lo + 128, 1, None] - ay
+        u = np.clip((rx * bx + ry * by) * inv, 0.0, 1.0)
+        rx -= u * bx
+        ry -= u * by
+        out[lo:lo + 128] = np.sqrt((rx * rx + ry * ry).min(axis=1))
+    return out
 
 
 def _pin(contact, normal, facing, low, high):
@@ -76,7 +111,7 @@ def _seated(flank, orient, facing, diameter):
     span = hi - lo
 
     def at(rho):
-        point, tangent = _at_radius(flank, rho)
+        point, tangent = _at_radius(flank, rho, r)
         normal = orient(point, tangent)
         return point + diameter / 2 * normal, normal
 
@@ -84,7 +119,9 @@ def _seated(flank, orient, facing, diameter):
         return line.distance(Point(at(rho)[0])) - diameter / 2
 
     rhos = np.linspace(lo + 1e-9 * span, hi - 1e-9 * span, SEAT_STEPS)
-    values = np.array([excess(x) for x in rhos])
+    points, tangents = _at_radius(flank, rhos, r)  # the same points as at(), all radii at once
+    centres = np.array([p + diameter / 2 * orient(p, t) for p, t in zip(points, tangents)])
+    values = _distances(centres, facing) - diameter / 2  # its sign brackets brentq's root
     change = np.nonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)[0]
     if not len(change):
         return None

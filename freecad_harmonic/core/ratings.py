@@ -27,16 +27,16 @@ The cam, the teeth's own radial give and the cam's preload of the balls are left
 Fatigue at torque (closed form; the FEM of :mod:`.stress` is at zero torque). At the
 tooth root, y = e - h_r outside the neutral layer, the wave generator bends the rim
 by sigma_wg = E y d_kappa (:func:`.stress.curvature_change`) at the major and the minor
-axis; a loaded tooth adds its root bending stress sigma_t = 6 F cos(alpha) y_c / (b s^2)
-(a cantilever of thickness s = pi m / 2, the tooth thickness on the pitch line, y_c
-the contact height) once per pass through the mesh. With sigma_max = sigma_wg(major) + sigma_t,
+axis; a loaded tooth adds its root stress sigma_t = F s_F once per pass through the
+mesh, F its pair force and s_F the fillet's largest principal stress per newton
+(:func:`.tooth_root.root_stress`: from the tooth outline as built, the contact's height
+and angle and the rim; weights fitted to the project's CalculiX tooth model). With sigma_max = sigma_wg(major) + sigma_t,
 sigma_min = sigma_wg(minor): amplitude (sigma_max - sigma_min) / 2, mean (sigma_max +
 sigma_min) / 2 combined by von Mises with the tube's shear tau = T / (2 pi r_m^2 t) of
 a cup or hat (the rim's for a ring), and Goodman's factor n = 1 / (sigma_a / sigma_f +
-sigma_m / sigma_u) (:func:`.stress.goodman`, the stress settings' material). The
-cantilever's sigma_t is not within 10 % of the project's CalculiX tooth model (-25 % on
-the default double arc, +48 % on the S-tooth): ``load --fem-check`` gives the fatigue
-limit again with CalculiX's root stress per newton at every pair
+sigma_m / sigma_u) (:func:`.stress.goodman`, the stress settings' material). A custom
+tooth is outside the formula's fit: ``load --fem-check`` gives the fatigue limit again
+with CalculiX's root stress per newton at every pair
 (:meth:`Mesh.fatigue_limit` with ``per_newton``).
 
 Rated torque: the largest torque that keeps every limit,
@@ -49,12 +49,13 @@ Rated torque: the largest torque that keeps every limit,
 
 each found by bisection of the exact load solution; the limiting one is named.
 """
+import functools
 import math
 
 import numpy as np
 from scipy.optimize import brentq
 
-from . import bearing, load, rims
+from . import bearing, load, rims, tooth_root
 from .coning import load_sections, working_curves
 from .errors import DesignError
 from .stress import StressSettings, curvature_change, goodman
@@ -96,10 +97,14 @@ class Mesh:
     def __init__(self, design, outline, curves, meshing_depth, r_root, progress=0.0, settings=None,
                  outer_diameter=0.0, sections=None):
         self.design = design
+        self.outline, self.sections = outline, sections
+        self._root = (None, None)  # (the pairs, their root stress per newton)
+        self._given_root = None  # CalculiX's root stress (take_root_stress), or the closed form
         self.settings = settings or StressSettings()
         self.material = (self.settings.youngs_modulus, self.settings.poisson_ratio)
-        self.pairs, self.compliance = load.mesh_pairs(design, outline, curves, progress, "right", sections,
-                                                      self.material, outer_diameter)
+        self._find = functools.partial(load.mesh_pairs, design, outline, curves, progress, "right", sections,
+                                       self.material, outer_diameter)
+        self.pairs, self.compliance = self._find(reach=load.REACH)
         self.tube = load.tube_compliance(design, self.material)
         self.depth = meshing_depth
         self.c_r = rims.radial_compliance(design, r_root, outer_diameter, self.material[0])
@@ -112,7 +117,11 @@ class Mesh:
 
     def solve(self, torque):
         """(twist, forces) at torque (N mm >= 0)."""
-        theta, forces = load.solve(self.pairs, self.compliance, torque)
+        try:
+            theta, forces = load.solve(self.pairs, self.compliance, torque)
+        except load.Unreached:  # twisted beyond load.REACH: every tooth searched, from now on
+            self.pairs, self.compliance = self._find(reach=np.inf)
+            theta, forces = load.solve(self.pairs, self.compliance, torque)
         return theta + torque * self.tube, forces
 
     def radial(self, torque):
@@ -150,12 +159,51 @@ class Mesh:
         return float(contact_pressure(self.design, self.pairs, self.solve(torque)[1], self.material).max())
 
     def root_stress(self, torque, per_newton=None):
-        """The largest tooth-root bending stress of a loaded tooth (MPa); ``per_newton``
-        each pair's root stress per newton (MPa/N; default :func:`root_bending`)."""
+        """The largest tooth-root stress of a loaded tooth (MPa); ``per_newton`` each
+        pair's root stress per newton (MPa/N; default :meth:`root_per_newton`)."""
         forces = self.solve(torque)[1]
         if per_newton is None:
-            per_newton = root_bending(self.design, self.pairs.alpha, self.pairs.height, self.pairs.width)
+            per_newton = self.root_per_newton()
         return float(np.max(forces * per_newton, initial=0.0))
+
+    def take_root_stress(self, heights, per_newton):
+        """From now on, each pair's root stress per newton is ``per_newton`` (MPa/N, for
+        example CalculiX's) at its contact height among ``heights`` (mm above the root;
+        linear between them, the nearest beyond), not the closed form's: the fatigue
+        limit is then given on any tooth."""
+        self._given_root = (heights, per_newton)
+        self._root = (None, None)
+
+    def root_at(self, heights, per_newton):
+        """Each pair's root stress per newton from ``per_newton`` (MPa/N) at ``heights``
+        (mm above the root): linear between them at the pair's contact height, the
+        nearest beyond."""
+        order = np.argsort(heights)
+        return np.interp(self.pairs.height, np.asarray(heights, dtype=float)[order],
+                         np.asarray(per_newton, dtype=float)[order])
+
+    def root_stress_source(self):
+        """What each pair's root stress comes from, in words."""
+        return "CalculiX (load --fem-check)" if self._given_root is not None else "closed form (core.tooth_root)"
+
+    def root_per_newton(self):
+        """Each pair's root stress per newton (MPa/N, :func:`.tooth_root.root_stress`
+        on its own section's outline as built, or that of :meth:`take_root_stress`),
+        found once for the pairs in use."""
+        pairs = self.pairs
+        if self._root[0] is not pairs:
+            if self._given_root is not None:
+                out = self.root_at(*self._given_root)
+            elif pairs.section is None or not self.sections:
+                out = tooth_root.root_stress(self.design, pairs.alpha, pairs.height, self.outline, pairs.width)
+            else:
+                out = np.empty(len(pairs.alpha))
+                for i, section in enumerate(self.sections):
+                    at = pairs.section == i
+                    out[at] = tooth_root.root_stress(self.design, pairs.alpha[at], pairs.height[at],
+                                                     section.outline, pairs.width[at])
+            self._root = (pairs, out)
+        return self._root[1]
 
     def shear(self, torque):
         """The wall's shear stress tau = T / (2 pi r_m^2 t) (MPa), t the tube wall of a
@@ -189,8 +237,9 @@ class Mesh:
         """{limit: torque (N mm) or None}: the largest torque each limit allows."""
         ratchet = self.ratcheting_torque()
         out = {"ratcheting": ratchet / SAFETY["ratcheting"] if ratchet else None,
-               "buckling": self.buckling / SAFETY["buckling"] if self.buckling else None,
-               "fatigue": self.fatigue_limit()}
+               "buckling": self.buckling / SAFETY["buckling"] if self.buckling else None}
+        if "fatigue" not in self.unchecked():
+            out["fatigue"] = self.fatigue_limit()
         if "contact" not in self.unchecked():
             out["contact"] = _first(lambda t: self.pressure(t) > CONTACT_LIMIT)
         if self.bearing is not None:
@@ -214,11 +263,19 @@ class Mesh:
 
     def unchecked(self):
         """{limit: why}: the limits this mesh cannot vouch for. CONTACT_LIMIT is a
-        steel's allowable contact pressure: with another material it is no limit."""
-        if tuple(self.material) == tuple(load.STEEL):
-            return {}
-        return {"contact": f"its allowable pressure ({CONTACT_LIMIT:g} MPa) is steel's, not that of E = "
-                           f"{self.material[0]:g} MPa"}
+        steel's allowable contact pressure: with another material it is no limit. The
+        root-stress formula (:mod:`.tooth_root`) is fitted on the built-in tooth forms:
+        on a custom tooth (a sharp root corner's stress is CalculiX's mesh's, and the
+        formula was 22 to 59 % above it on the straight and asymmetric examples) the
+        fatigue limit is not the formula's to give."""
+        out = {}
+        if self.design.tooth["form"] == "custom" and self._given_root is None:
+            out["fatigue"] = ("the root-stress formula is fitted on the built-in tooth forms, not a custom tooth: "
+                              "`load --fem-check` gives the fatigue limit with CalculiX's root stress")
+        if tuple(self.material) != tuple(load.STEEL):
+            out["contact"] = (f"its allowable pressure ({CONTACT_LIMIT:g} MPa) is steel's, not that of E = "
+                              f"{self.material[0]:g} MPa")
+        return out
 
     def rating(self):
         """The rated torque (N mm), its limiting limit, every limit's torque and the
@@ -230,15 +287,6 @@ class Mesh:
             return {"rated_torque": None, "limited_by": None, **common}
         name = min(found, key=found.get)
         return {"rated_torque": found[name], "limited_by": name, **common}
-
-
-def root_bending(design, alpha, height, width):
-    """sigma_t / F (MPa/N): the tooth-root bending stress per newton of a pair force at
-    pressure angle alpha (rad) and ``height`` above the root (mm), face width ``width``
-    (mm): 6 cos(alpha) y_c / (b s^2), s = pi m / 2, y_c at least 0.05 m (module docstring)."""
-    s = np.pi * design.module / 2
-    y = np.maximum(np.asarray(height, dtype=float), 0.05 * design.module)
-    return 6 * np.cos(alpha) * y / (np.asarray(width, dtype=float) * s ** 2)
 
 
 def _first(broken):

@@ -25,8 +25,9 @@ RATING_MODEL = ("ratcheting: the radial resultant of the pair forces at each maj
                 "flexspline's rim) until the two gives reach the meshing depth (cam rigid; rollers and discs "
                 "rigid); "
                 "contact: Hertz line contact from the exact flank curvatures; fatigue: Goodman at the "
-                "tooth root with the wave generator's bending, the loaded tooth's root bending and "
-                "the wall's shear (closed form)")
+                "tooth root with the wave generator's bending, the loaded tooth's root stress (its "
+                "fillet's, from the outline as built: a closed form fitted to CalculiX) and the wall's "
+                "shear")
 BUCKLING_FORMULA = ("T_cr = 2 pi r^2 t tau_cr, tau_cr = 0.747 gamma^0.75 E / (1 - nu^2)^0.625 (t/r)^1.25 "
                     "(r/L)^0.5, gamma 0.67 (NASA SP-8007)")
 
@@ -40,15 +41,23 @@ def _nm(value):
     return value / 1e3 if value is not None else None
 
 
-def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_diameter=0.0, required=None):
+def mesh_at(result, psi_deg, settings, outer_diameter=0.0):
+    """The loaded mesh (core.ratings.Mesh) of an engine ``result`` at the wave-generator
+    angle ``psi_deg``."""
+    return ratings.mesh_of(result, flexspline.progress(result.design, psi_deg), settings, outer_diameter)
+
+
+def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_diameter=0.0, required=None,
+          mesh=None):
     """The :class:`LoadRun` of an engine ``result`` of ``design`` (the design asked
     for) at the wave-generator angle ``psi_deg``; torques, t1, t2, te_torque and
-    required in N mm."""
+    required in N mm; ``mesh``: its :func:`mesh_at` when the caller has it already (the
+    FEM checks', with CalculiX's root stress taken for a custom tooth)."""
     d = result.design
     curves = coning.working_curves(result)
     sections = coning.load_sections(result)
     progress = flexspline.progress(d, psi_deg)
-    mesh = ratings.mesh_of(result, progress, settings, outer_diameter)
+    mesh = mesh_at(result, psi_deg, settings, outer_diameter) if mesh is None else mesh
     material = mesh.material  # the stress settings' E and nu (steel unless the design file says)
     curve = load.torque_curve(d, result.outline, curves, torques, progress, sections, material, outer_diameter)
     stiff = load.stiffness([c.torque for c in curve], [c.twist for c in curve], t1, t2)
@@ -57,6 +66,7 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
     buckling = load.buckling_torque(d, material)
     rating = mesh.rating()
     rated = rating["rated_torque"]
+    unchecked = rating["unchecked"]
     pressure = [float(ratings.contact_pressure(d, c.pairs, c.forces, material).max()) for c in curve]
     radial = [ratings.radial_load(c.pairs, c.forces) for c in curve]
     ratchet_load = mesh.ratcheting_load()
@@ -72,7 +82,8 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
         "torques": [{"torque_Nm": c.torque / 1e3, "twist_arcsec": c.twist * ARCSEC, "loaded_pairs": c.loaded,
                      "max_force_N": c.max_force, "forces_N": c.forces, "max_contact_pressure_MPa": p,
                      "radial_load_N": w, "rim_lift_mm": mesh.c_r * w,
-                     "fatigue_safety": mesh.fatigue(c.torque) if c.torque >= 0 else None}
+                     "fatigue_safety": (mesh.fatigue(c.torque) if c.torque >= 0 and "fatigue" not in unchecked
+                                        else None)}
                     for c, p, w in zip(curve, pressure, radial)],
         "pairs": {"phi_deg": [math.degrees(v) for v in last.pairs.phi], "gap_mm": last.pairs.gap,
                   "lever_arm_mm": last.pairs.arm, "compliance_mm_per_N": last.compliance,
@@ -81,7 +92,7 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
                   "sections": len(sections) if sections else 1},
         "rating": {"rated_torque_Nm": _nm(rated), "limited_by": rating["limited_by"],
                    "limits_Nm": {k: _nm(v) for k, v in rating["limits"].items()},
-                   "unchecked": rating["unchecked"],
+                   "unchecked": rating["unchecked"], "root_stress_from": mesh.root_stress_source(),
                    "ratcheting_torque_Nm": _nm(rating["ratcheting_torque"] or None),
                    "ratcheting": {"radial_load_N": ratchet_load, "rim_give_mm": rim_give,
                                   "bearing_give_mm": bearing_give, "rigid_bearing_torque_Nm": _nm(rigid or None),

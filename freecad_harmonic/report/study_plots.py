@@ -106,6 +106,10 @@ def draw_study(fig, study):
     fig.tight_layout()
 
 
+#: the marker of a design's rated torque by the limit that sets it (core.ratings' names)
+LIMIT_MARKERS = {"contact": "o", "ratcheting": "s", "fatigue": "v", "buckling": "D", "bearing": "P"}
+
+
 def _draw_load(ax, study, x, ok, points=False):
     """Rated and ratcheting torque (N m) and the mesh's stiffness against the value
     (``points``: markers only, for values that are names)."""
@@ -114,26 +118,29 @@ def _draw_load(ax, study, x, ok, points=False):
                          for i in ok], dtype=float)
 
     if ok and "rated_torque_Nm" in study.rows[ok[0]]["figures"]:
-        ax.plot(x, of("rated_torque_Nm"), "o" if points else "o-", color="tab:red", ms=3, lw=1.2,
-                label="rated torque [N m]")
-        ax.plot(x, of("ratcheting_torque_Nm"), "s" if points else "s--", color="tab:orange", ms=3, lw=1,
+        rated = of("rated_torque_Nm")
+        if not points:
+            ax.plot(x, rated, "-", color="tab:red", lw=1.2)
+        # each design's marker names the limit that sets its rated torque
+        limited = np.array([study.rows[i]["figures"].get("limited_by") or "" for i in ok])
+        for name, marker in LIMIT_MARKERS.items():
+            at = limited == name
+            if at.any():
+                ax.plot(np.asarray(x)[at], rated[at], marker, ls="none", color="tab:red", ms=4,
+                        label=f"rated torque [N m], limited by {name}")
+        ax.plot(x, of("ratcheting_torque_Nm"), "x" if points else "x--", color="tab:orange", ms=4, lw=1,
                 label="ratcheting torque [N m]")
         twin = ax.twinx()
         twin.plot(x, of("stiffness_Nm_per_rad") / 1e3, "^" if points else "^-", color="tab:blue", ms=3, lw=1,
                   label="stiffness K2 [kN m/rad]")
         twin.set_ylabel("mesh stiffness K2, 9 to 30 N m [kN m/rad]", color="tab:blue")
-        limited = [study.rows[i]["figures"].get("limited_by") for i in ok]
-        for xi, yi, name in zip(x, of("rated_torque_Nm"), limited):
-            if name and np.isfinite(yi):
-                ax.annotate(name, (xi, yi), fontsize=6, xytext=(0, 4), textcoords="offset points",
-                            ha="center", color="tab:red")
         handles = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
         ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2,
                   framealpha=0.85)
     ax.set_xlabel(_label(study, study.param))
     ax.set_ylabel("torque [N m]")
     ax.set_yscale("log")
-    ax.set_title("under load: rated torque (its limit named), ratcheting, stiffness", fontsize=9)
+    ax.set_title("under load: rated and ratcheting torque, stiffness K2", fontsize=9)
     ax.grid(alpha=0.3)
 
 
@@ -178,8 +185,21 @@ def draw_convergence(fig, optimum):
     figure, sign, unit, words = GOALS[optimum.problem.goal]
     scale = 1e3 if unit == "mm" else 1.0
     shown = "µm" if unit == "mm" else unit
-    ev = [h[0] for h in optimum.history]
-    best = [h[2] * scale if h[2] is not None and h[1] < PENALTY else np.nan for h in optimum.history]
+    # every design run, in order (the start design, when it was run to time the budget, first),
+    # and the best feasible one so far (the least objective: the optimiser's own choice)
+    first = optimum.evaluations - len(optimum.evaluated) + 1
+    feasible = [(first + i, v * scale) for i, (v, j) in enumerate(optimum.evaluated) if j < PENALTY and v is not None]
+    others = [(first + i, v * scale) for i, (v, j) in enumerate(optimum.evaluated) if j >= PENALTY and v is not None]
+    if feasible:
+        ax.plot(*zip(*feasible), ".", color="tab:blue", alpha=0.5, label="a design, feasible")
+    if others:
+        ax.plot(*zip(*others), "x", color="0.6", ms=4, label="a design, a constraint not met")
+    ev, best, least = [], [], PENALTY
+    for i, (v, j) in enumerate(optimum.evaluated):
+        if j < least and v is not None:
+            least, value = j, v * scale
+        ev.append(first + i)
+        best.append(value if least < PENALTY else np.nan)
     ax.step(ev, best, where="post", color="tab:blue", lw=1.4, label="best feasible design")
     start = optimum.goal_value(optimum.start_row)
     if start is not None:

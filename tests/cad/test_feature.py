@@ -327,6 +327,9 @@ def test_sharp_custom_tooth_gives_a_valid_solid_with_split_flanks(doc, tmp_path)
     assert len(splines) == len(result.pieces) - 2 > 2  # one edge per smooth flank piece
     assert drive.MinClearance.Value == pytest.approx(result.figures["min_clearance"], rel=1e-9)
     assert drive.MinClearance.Value > 0
+    # a custom tooth's fatigue is not the closed form's to give: no limit, and the reason
+    assert drive.FatigueLimit == 0 and [u for u in drive.LoadUnchecked if u.startswith("fatigue: ")]
+    assert drive.RatedTorque > 0
 
 
 def test_cache_follows_the_points_file_content(doc, tmp_path):

@@ -49,6 +49,9 @@ def test_cup_tube_in_torsion():
 #: the working flank the tooth formula is stated for (shares of the tooth height; the
 #: loaded pairs of the built-in forms touch at 0.5 to 0.97 of it)
 FLANK = (0.3, 0.95)
+#: how near the root-stress formula (core.tooth_root) is held to CalculiX's root stress
+#: on the same draws (docs/load.md: its errors over the designs of its fit and kept out)
+ROOT_WITHIN = 0.15
 
 
 @settings(max_examples=4, deadline=None, derandomize=True, database=None,
@@ -57,7 +60,8 @@ FLANK = (0.3, 0.95)
 def test_the_tooth_formula_is_within_ten_percent_of_calculix(seed):
     """core.load.tooth_compliance against the CalculiX tooth model on designs drawn
     uniformly over the built-in forms, modules 0.2 to 1, Z_F 80 to 320 and rims of 0.6
-    to 5 modules, at three contact heights of the working flank: within 10 %. (The
+    to 5 modules, at three contact heights of the working flank: within 10 %; the
+    root-stress formula (core.tooth_root) at the same points within ROOT_WITHIN. (The
     seed, not the design, is what hypothesis draws: its first examples of a float range
     are its ends, and a few examples must spread over the whole range.)"""
     rng = np.random.default_rng(seed)
@@ -72,6 +76,8 @@ def test_the_tooth_formula_is_within_ten_percent_of_calculix(seed):
     height = np.ptp(o[:, 1])
     for c in fem_checks.tooth_checks(r.design, o, list(rng.uniform(*FLANK, 3) * height)):
         assert c["formula"] / c["fem"] == pytest.approx(1.0, abs=0.10), (form, r.design.rim, c["height_mm"])
+        root = c["root_stress"]
+        assert root["formula"] / root["fem"] == pytest.approx(1.0, abs=ROOT_WITHIN), (form, r.design.rim, c["height_mm"])
 
 
 def test_the_tooth_model_is_converged(default, monkeypatch):
@@ -85,10 +91,13 @@ def test_the_tooth_model_is_converged(default, monkeypatch):
     again = fem_checks.tooth_checks(default.design, o, heights)
     fine = [c["fem"] for c in again]
     monkeypatch.undo()
-    # the root stress too: converged, and larger for the longer lever
-    for c, f in zip(first, again):
+    # the root stress too: converged, and where a force pressing on the right flank puts
+    # the tension, in the loaded side's root fillet (right of the tooth's axis, below the
+    # contact; a force pulling the tooth would put it in the left one)
+    for c, f, height in zip(first, again, heights):
         assert f["root_stress"]["fem"] / c["root_stress"]["fem"] == pytest.approx(1.0, abs=0.05)
-    assert first[1]["root_stress"]["fem"] > 1.2 * first[0]["root_stress"]["fem"]
+        x, y = c["root_stress"]["at_mm"]
+        assert x > 0.25 * np.ptp(o[:, 0]) and y < min(height, 0.25 * np.ptp(o[:, 1])), (x, y)
     monkeypatch.setattr(fem_checks, "TOOTH_SIDES", 2 * fem_checks.TOOTH_SIDES)
     wide = fem_checks.tooth_checks(default.design, o, heights)
     assert wide[0]["teeth"] == 2 * fem_checks.TOOTH_SIDES + 1
@@ -124,14 +133,36 @@ def test_the_load_command_runs_the_checks(tmp_path):
     assert set(checks) == {"rim", "tube", "tooth", "tooth_root", "tooth_flank", "fatigue"}
     for name in ("rim", "tube", "tooth"):
         assert checks[name]["formula"] / checks[name]["fem"] == pytest.approx(1.0, abs=0.10), name
-    # the root stress's closed form is the fatigue check's cantilever: docs/load.md gives its
-    # error on the default (-25 %), and the fatigue limit moves with it the other way
+    # the root stress's closed form (core.tooth_root) within the bound its CalculiX test
+    # holds it to, at the contact and over the flank, and the fatigue limit with it
     root = checks["tooth_root"]
-    assert 0.6 < root["formula"] / root["fem"] < 0.9
-    assert 1.1 < checks["fatigue"]["formula_Nm"] / checks["fatigue"]["fem_Nm"] < 1.6
+    assert root["formula"] / root["fem"] == pytest.approx(1.0, abs=ROOT_WITHIN)
+    assert np.allclose(checks["tooth_flank"]["root_stress_formula_over_fem"], 1.0, atol=ROOT_WITHIN)
+    assert checks["fatigue"]["formula_Nm"] / checks["fatigue"]["fem_Nm"] == pytest.approx(1.0, abs=ROOT_WITHIN)
     flank = checks["tooth_flank"]
     assert len(flank["fem"]) == 5 and np.allclose(flank["formula_over_fem"], 1.0, atol=0.10)
     assert np.allclose(np.array(flank["formula"]) / flank["fem"], flank["formula_over_fem"], rtol=1e-12)
+
+
+def test_a_custom_tooths_fatigue_limit_comes_from_calculix(tmp_path):
+    """`load --fem-check` on a custom tooth (the straight example): the closed form cannot
+    vouch for its root stress, so the rating takes CalculiX's, and its fatigue limit is
+    the FEM check's own."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    out = tmp_path / "load"
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "load", "--config",
+                           os.path.join(root, "docs", "examples", "straight.json"), "--torque", "0:20:3", "--fem-check",
+                           "--out", str(out)], cwd=root, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    report = json.loads((out / "report.json").read_text())
+    rating = report["rating"]
+    assert "fatigue" not in rating["unchecked"] and rating["root_stress_from"].startswith("CalculiX")
+    assert rating["limits_Nm"]["fatigue"] == pytest.approx(report["fem_checks"]["fatigue"]["fem_Nm"], rel=1e-9)
 
 
 def test_fem_results_are_cached_per_model(default, monkeypatch, tmp_path):

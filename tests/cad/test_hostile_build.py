@@ -63,20 +63,31 @@ def test_inline_custom_points_are_built_and_carried_by_the_document(tmp_path):
         App.closeDocument(doc.Name)
 
 
-@pytest.mark.parametrize("prop, bad", [("OmegaStar", float("nan")), ("Bolts", -3), ("BoltDiameter", 30.0),
-                                       ("OuterDiameter", 40.5), ("LoadTorque", float("inf"))])
-def test_nonsense_properties_keep_the_last_good_shape(tmp_path, prop, bad):
+@pytest.fixture(scope="module")
+def saved_cup(tmp_path_factory):
+    """(the FCStd of a cup drive with its flexspline, built and saved once for every
+    nonsense below, its solid's volume)."""
     doc = App.newDocument("nonsense")
     try:
         drive = feature.make_harmonic_drive(doc, BodyType="cup", ShowFlexspline=True)
         assert drive.Status.startswith("ok")
-        path = str(tmp_path / "drive.FCStd")
+        path = str(tmp_path_factory.mktemp("cup") / "drive.FCStd")
         doc.saveAs(path)
-        volume = drive.Shape.Volume
-        name = doc.Name
+        return path, drive.Shape.Volume
     finally:
         App.closeDocument(doc.Name)
+
+
+@pytest.mark.parametrize("prop, bad", [("OmegaStar", float("nan")), ("Bolts", -3), ("BoltDiameter", 30.0),
+                                       ("OuterDiameter", 40.5), ("LoadTorque", float("inf"))])
+def test_nonsense_properties_keep_the_last_good_shape(tmp_path, saved_cup, prop, bad):
+    import shutil
+
+    path = str(tmp_path / "drive.FCStd")
+    shutil.copyfile(saved_cup[0], path)  # each nonsense on its own copy of the good document
+    volume = saved_cup[1]
     doc = App.openDocument(path)
+    name = doc.Name
     try:
         drive = doc.getObject("HarmonicDrive")
         setattr(drive, prop, bad)

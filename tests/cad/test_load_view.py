@@ -11,7 +11,7 @@ from .conftest import freecad
 
 App = freecad()
 
-from freecad_harmonic.core import coning, load
+from freecad_harmonic.core import coning, load, ratings
 from freecad_harmonic.cad import loadview, schema
 
 
@@ -26,6 +26,11 @@ def test_load_properties_balance_the_torque_and_are_outputs(drive, doc):
     assert drive.MaxToothForce == pytest.approx(forces.max()) and drive.LoadedPairs == int((forces > 0).sum())
     assert 0 < drive.RatedTorque <= drive.RatchetingTorque / 2 + 1e-9
     assert drive.RatedTorqueLimit in ("ratcheting", "buckling", "fatigue", "contact")
+    # the fatigue limit is the rating's (a bisection to 1e-4: Goodman's factor 1 there)
+    mesh = ratings.mesh_of(result)
+    assert drive.FatigueLimit * 1e3 == pytest.approx(mesh.rating()["limits"]["fatigue"], rel=1e-9)
+    assert mesh.fatigue(drive.FatigueLimit * 1e3) == pytest.approx(ratings.SAFETY["fatigue"], rel=1e-3)
+    assert drive.LoadUnchecked == []
     for name, *_ in schema.LOAD_OUTPUTS:
         assert drive.getEditorMode(name) == ["ReadOnly"]
     before = drive.MaxToothForce

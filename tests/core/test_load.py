@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from freecad_harmonic.core import Design, DesignError, coning, load, run_design
+from freecad_harmonic.core import Design, DesignError, clearance, coning, load, run_design
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -177,6 +177,22 @@ def test_the_root_slide_grows_as_the_log_of_a_deep_layer():
     assert np.all(np.diff(values) > 0) and values[0] > 0
 
 
+@pytest.mark.parametrize("torque, split", [(30000.0, False), (-30000.0, False), (30000.0, True)])
+def test_the_transmission_error_searches_the_positions_together_as_one_by_one(default_curve, monkeypatch,
+                                                                              torque, split):
+    """transmission_error finds the pairs of several progresses in one search
+    (meshes_over, in chunks of TOGETHER): the twist at each is the one torque_curve
+    gives there alone, both flanks, one section or two."""
+    r, _ = default_curve
+    d = r.design
+    curves = coning.working_curves(r)
+    sections = [load.Section(d, r.outline, d.face_width / 2)] * 2 if split else None
+    monkeypatch.setattr(load, "TOGETHER", 3)  # 7 positions: chunks of 3, 3 and 1
+    progress, twist = load.transmission_error(d, r.outline, curves, torque, count=7, sections=sections)
+    alone = [load.torque_curve(d, r.outline, curves, [torque], s, sections)[0].twist for s in progress]
+    assert np.allclose(twist, alone, rtol=1e-12, atol=0)
+
+
 def test_a_section_split_in_two_equal_halves_changes_nothing(default_curve):
     """The ring as two identical sections of half its face width each: the same twist and
     the same force on every tooth as the ring in one piece (the halves act in parallel)."""
@@ -240,3 +256,117 @@ def test_the_load_report_takes_the_design_files_material_everywhere():
     assert "contact" not in petg["rating"]["limits_Nm"] and "steel" in petg["rating"]["unchecked"]["contact"]
     assert petg["buckling_torque_Nm"] * ratio == pytest.approx(steel["buckling_torque_Nm"],
                                                                rel=1e-12)
+
+
+def _placed_sides(design, outline, progress, flank, split=1):
+    """Every tooth's loaded side (load.halves of the densified outline, each segment
+    split in ``split`` once more), placed: (q (z, n, 2), phi)."""
+    from freecad_harmonic.core.clearance import placed
+    from freecad_harmonic.core.kinematics import wave_generator
+    z = design.z_flex
+    phi = (2 * np.pi * np.arange(z) / z - progress + np.pi / 2) % np.pi - np.pi / 2
+    dense = load.densified(np.asarray(outline, dtype=float), load.DENSE * design.module)
+    side = dense[load.halves(dense, design.r_m)[0 if flank == "left" else 1]]
+    if split > 1:
+        t = np.arange(split)[None, :, None] / split
+        side = np.vstack([(side[:-1, None] + t * np.diff(side, axis=0)[:, None]).reshape(-1, 2), side[-1:]])
+    q, shape = placed(side, wave_generator(design), phi)
+    return q.reshape(shape + (2,)), phi
+
+
+def _closing_every_point(curves, q, flank):
+    """The closing twist gap / a of every point (z, n), measured one by one: the
+    signed distance to the whole profile, its normal there, a = sense (q x n)."""
+    full = curves.full
+    g, foot = full.nearest(q.reshape(-1, 2))
+    n = full.normal(foot)[2]
+    flat = q.reshape(-1, 2)
+    a = (-1.0 if flank == "right" else 1.0) * (flat[:, 0] * n[:, 1] - flat[:, 1] * n[:, 0])
+    tau = np.where(a > 0, g / np.where(a > 0, a, 1.0), np.inf)
+    return tau.reshape(q.shape[:2]), g.reshape(q.shape[:2])
+
+
+CONTACT_CASES = [
+    ({}, 0.0, "right"), ({}, 0.013, "left"),
+    ({"z_flex": 201, "z_circular": 203}, 0.004, "right"),  # odd: the two waves' teeth differ
+    ({"tooth": {"form": "s_tooth"}, "omega_star": 1.05}, 0.02, "right"),
+]
+
+
+@pytest.mark.parametrize("data, progress, flank", CONTACT_CASES)
+def test_the_pruned_vertex_is_the_first_to_close_of_every_vertex(data, progress, flank):
+    """pairs_at's vertex search (the nearest by clearance.flank_sampled, then the
+    smallest closing twist among the vertices its bounds leave in) picks the vertex
+    that measuring every vertex of every tooth picks."""
+    d = Design.from_dict(data)
+    r = run_design(d)
+    curves = coning.working_curves(r)
+    q, phi = _placed_sides(d, r.outline, progress, flank)
+    tau, g = _closing_every_point(curves, q, flank)
+    full = curves.full
+    z = d.z_flex
+    order = np.argsort(phi, kind="stable")
+    inside = full.inside(q.reshape(-1, 2)).reshape(q.shape[:2])
+    j, floor = np.empty(z, dtype=int), np.empty(q.shape[:2])
+    _, j[order], floor[order] = clearance.flank_sampled(full, q[order], inside[order], clearance.SLACK * d.module,
+                                                         bounds=True)
+    assert np.array_equal(j, np.argmin(g, axis=1))
+    assert np.all(floor <= g)
+    sense = -1.0 if flank == "right" else 1.0
+    picked = load._closing_vertex(full, q, j, floor, sense)
+    rows = np.arange(z)
+    best = np.min(tau, axis=1)
+    # every tooth the twist could close within 0.1 rad (beyond, the arms are of the
+    # order of rounding and their sign can go either way); equal to rounding: numpy 2
+    # may round one point's arithmetic differently in arrays of other lengths (its SIMD
+    # loops), so a near tie can go either way
+    finite = best < 0.1
+    assert np.allclose(tau[rows, picked][finite], best[finite], rtol=1e-12, atol=0)
+    # searched only up to REACH: the same wherever the best closes by then, later elsewhere
+    near = load._closing_vertex(full, q, j, floor, sense, load.REACH)
+    within = best < load.REACH
+    assert within.sum() > 10 and (~within).sum() > 10
+    assert np.allclose(tau[rows, near][within], best[within], rtol=1e-12, atol=0)
+    assert np.all(tau[rows, near][~within] >= load.REACH)
+
+
+def test_a_twist_beyond_the_reach_is_solved_with_every_tooth_searched():
+    """A torque that twists the mesh beyond load.REACH: solve refuses the pairs found up
+    to it, and torque_curve (and ratings.Mesh) find them again with every tooth
+    searched; the result is the one of searching every tooth from the start."""
+    r = run_design(Design())
+    curves = coning.working_curves(r)
+    torque = 2.5e7  # N mm: some 3e-3 rad on the (stiff) default ring
+    pairs, comp = load.mesh_pairs(r.design, r.outline, curves)
+    with pytest.raises(load.Unreached):
+        load.solve(pairs, comp, torque)
+    every, every_comp = load.mesh_pairs(r.design, r.outline, curves, reach=np.inf)
+    theta, forces = load.solve(every, every_comp, torque)
+    assert theta > load.REACH
+    got = load.torque_curve(r.design, r.outline, curves, [1e4, torque])
+    assert got[1].mesh_twist == theta and np.array_equal(got[1].forces, forces)
+    from freecad_harmonic.core import ratings
+    mesh = ratings.mesh_of(r)
+    assert mesh.solve(torque)[1].tolist() == forces.tolist()
+
+
+@pytest.mark.parametrize("data, progress, flank", CONTACT_CASES)
+def test_each_pair_closes_where_a_fine_brute_force_says(data, progress, flank):
+    """Each pair's closing twist gap / arm against the smallest over its side sampled
+    64 times finer than its vertices, point by point, for every pair the twist can
+    close within 2e-3 rad: never more than 1e-4 above it (no point of the side closes
+    sooner), and at most 5e-3 below it (the golden section between vertices finds the
+    continuous minimum that the fine samples approach; near the tip's rounding it
+    narrows to a dip that even these samples straddle, by up to 0.4 %)."""
+    d = Design.from_dict(data)
+    r = run_design(d)
+    curves = coning.working_curves(r)
+    pairs = load.pairs_at(d, r.outline, curves, progress, flank)
+    coarse, _ = _placed_sides(d, r.outline, progress, flank)
+    reach = _closing_every_point(curves, coarse, flank)[0].min(axis=1) < 2e-3
+    assert reach.sum() > 10
+    q, _ = _placed_sides(d, r.outline, progress, flank, split=64)
+    brute = _closing_every_point(curves, q[reach], flank)[0].min(axis=1)
+    mine = (pairs.gap / pairs.arm)[reach]
+    assert np.all(mine <= brute + 1e-4 * np.abs(brute) + 1e-12)
+    assert np.all(mine >= brute - 5e-3 * np.abs(brute) - 1e-12)

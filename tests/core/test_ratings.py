@@ -42,7 +42,7 @@ def test_flank_curvature_is_the_tooths_own_arcs(mesh):
     and r2 m (concave): the curvatures the pairs are given come from those arcs."""
     d = mesh.design
     r = run_design(d)
-    _, right = load.flanks(r.outline, d.r_m)
+    _, right = load.halves(r.outline, d.r_m)
     k = load._convex_curvature(r.outline, right)
     tooth = d.tooth
     convex, concave = 1 / (tooth.get("r1", 1.464) * d.module), -1 / (tooth.get("r2", 1.786) * d.module)
@@ -132,6 +132,39 @@ def test_load_command_reports_the_rating(tmp_path):
     pressures = [t["max_contact_pressure_MPa"] for t in report["torques"]]
     assert pressures[0] == 0 and all(b > a for a, b in zip(pressures, pressures[1:]))
     assert "rated torque" in proc.stdout
+
+
+def test_a_custom_tooth_leaves_fatigue_unchecked(tmp_path):
+    """The root-stress formula is fitted on the built-in forms: on a custom tooth the
+    fatigue limit is not written (one line says why, and no torque's Goodman factor
+    appears), and the rated torque is the smallest of the other limits."""
+    config = os.path.join(ROOT, "docs", "examples", "straight.json")
+    out = tmp_path / "load"
+    proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "load", "--config", config, "--torque", "0:40:3",
+                           "--out", str(out)], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    rating = json.loads((out / "report.json").read_text())["rating"]
+    assert "fatigue" not in rating["limits_Nm"] and "fatigue" in rating["unchecked"]
+    assert [line for line in proc.stdout.splitlines() if line.startswith("not checked: fatigue")]
+    assert all(t["fatigue_safety"] is None for t in json.loads((out / "report.json").read_text())["torques"])
+    assert rating["rated_torque_Nm"] == pytest.approx(min(v for v in rating["limits_Nm"].values() if v is not None))
+
+
+def test_a_given_root_stress_vouches_for_a_custom_tooths_fatigue():
+    """CalculiX's root stress (here a made-up 3 MPa/N at every height) taken by the mesh:
+    every pair's per newton is that, the largest root stress is it times the largest pair
+    force, and the fatigue limit is given again, where the closed form left it unchecked."""
+    with open(os.path.join(ROOT, "docs", "examples", "straight.json")) as fh:
+        custom = ratings.mesh_of(run_design(Design.from_dict(json.load(fh))))
+    assert "fatigue" in custom.unchecked() and "fatigue" not in custom.limits()[0]
+    custom.take_root_stress([0.3, 0.1, 0.2], [3.0, 3.0, 3.0])
+    assert np.all(custom.root_per_newton() == 3.0)
+    assert custom.root_stress(20000.0) == pytest.approx(3.0 * custom.solve(20000.0)[1].max(), rel=1e-12)
+    assert "fatigue" not in custom.unchecked()
+    limit = custom.limits()[0]["fatigue"]
+    assert limit and custom.fatigue(limit) == pytest.approx(ratings.SAFETY["fatigue"], rel=1e-3)
+    assert custom.root_at([0.1, 0.3], [1.0, 3.0]) == pytest.approx(np.clip(1.0 + 10 * (custom.pairs.height - 0.1),
+                                                                           1.0, 3.0))
 
 
 def test_study_rows_and_the_optimisers_load_goal_and_constraint(mesh):

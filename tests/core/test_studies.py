@@ -304,6 +304,14 @@ def test_the_optimiser_respects_a_constraint():
             assert j > opt.PENALTY and (depth < 1.45 * 0.2 or others > 0)
         else:
             assert j == 2 * opt.PENALTY
+    # every design run is recorded once, in order, with its own objective: the least of
+    # them is the best's, and its goal value the best row's (what convergence.png draws)
+    assert len(best.evaluated) == best.evaluations
+    objectives = [j for _, j in best.evaluated]
+    least = min(range(len(objectives)), key=objectives.__getitem__)
+    assert objectives[least] == best.candidates[0][1]
+    assert best.evaluated[least][0] == pytest.approx(problem.goal_value(best.best_row))
+    assert sum(j < opt.PENALTY for j in objectives) >= len(kept)
 
 
 def test_the_optimiser_can_be_cancelled():
