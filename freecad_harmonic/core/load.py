@@ -523,6 +523,20 @@ class Unreached(Exception):
         self.theta = theta
 
 
+def solve_reaching(find, torque, found=None):
+    """(pairs, compliance, theta, forces) of the moment ``torque`` (N mm) on the mesh
+    ``find(reach)`` returns ((pairs, compliance), see :func:`mesh_pairs`): on
+    ``found`` (that mesh at REACH, already found) or ``find(REACH)``, and when the load
+    twists it beyond the pairs' reach (:class:`Unreached`), again on ``find(inf)``,
+    every tooth searched."""
+    pairs, comp = find(REACH) if found is None else found
+    try:
+        return (pairs, comp) + solve(pairs, comp, torque)
+    except Unreached:
+        pairs, comp = find(np.inf)
+        return (pairs, comp) + solve(pairs, comp, torque)
+
+
 def mesh_pairs(design, outline, curves, progress=0.0, flank="right", sections=None, material=STEEL,
                outer_diameter=0.0, reach=REACH):
     """(pairs, compliance) of the whole face width: for one section (``sections``
@@ -560,12 +574,7 @@ def torque_curve(design, outline, curves, torques, progress=0.0, sections=None, 
     out = []
     for t in torques:
         side = "right" if t >= 0 else "left"
-        try:
-            pairs, comp = mesh(side)
-            theta, forces = solve(pairs, comp, t)
-        except Unreached:  # twisted beyond REACH: every tooth searched
-            pairs, comp = mesh(side, np.inf)
-            theta, forces = solve(pairs, comp, t)
+        pairs, comp, theta, forces = solve_reaching(functools.partial(mesh, side), t)
         teeth = per_tooth(pairs, forces)
         out.append(Load(float(t), (theta + abs(t) * tube) * (1 if t >= 0 else -1), theta, forces,
                         int(np.count_nonzero(teeth > 0)), float(teeth.max()), pairs, comp))
@@ -641,17 +650,15 @@ def transmission_error(design, outline, curves, torque, count=61, sections=None,
     wave generator); returns (progress, twist). Its peak to peak is the loaded
     transmission error of the mesh (the unloaded conjugate mesh has none). The pairs of
     every progress are found together (:func:`meshes_over`); a progress twisted beyond
-    REACH is solved again as :func:`torque_curve` does."""
+    REACH is solved again with every tooth searched (:func:`solve_reaching`)."""
     progress = np.linspace(0.0, 2 * np.pi / design.z_flex, count)
     side = "right" if torque >= 0 else "left"
     tube = tube_compliance(design, material)
     twist = []
-    for s, (pairs, comp) in zip(progress, meshes_over(design, outline, curves, progress, side, sections, material,
-                                                      outer_diameter)):
-        try:
-            theta = solve(pairs, comp, torque)[0]
-        except Unreached:
-            theta = torque_curve(design, outline, curves, [torque], s, sections, material, outer_diameter)[0].mesh_twist
+    for s, found in zip(progress, meshes_over(design, outline, curves, progress, side, sections, material,
+                                              outer_diameter)):
+        find = functools.partial(mesh_pairs, design, outline, curves, s, side, sections, material, outer_diameter)
+        theta = solve_reaching(find, torque, found)[2]
         twist.append((theta + abs(torque) * tube) * (1 if torque >= 0 else -1))
     return progress, np.array(twist)
 

@@ -117,11 +117,9 @@ class Mesh:
 
     def solve(self, torque):
         """(twist, forces) at torque (N mm >= 0)."""
-        try:
-            theta, forces = load.solve(self.pairs, self.compliance, torque)
-        except load.Unreached:  # twisted beyond load.REACH: every tooth searched, from now on
-            self.pairs, self.compliance = self._find(reach=np.inf)
-            theta, forces = load.solve(self.pairs, self.compliance, torque)
+        # twisted beyond load.REACH, every tooth is searched, from then on
+        self.pairs, self.compliance, theta, forces = load.solve_reaching(
+            self._find, torque, (self.pairs, self.compliance))
         return theta + torque * self.tube, forces
 
     def radial(self, torque):

@@ -2,6 +2,9 @@
 (:func:`clearance.sampled`, :func:`clearance.flank_sampled`) against every vertex
 measured at every sample, and the pruned refinement against the refinement of the
 whole outline."""
+import json
+import os
+
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
@@ -17,7 +20,18 @@ DESIGNS = {
     "straight, m 0.05, Z_R - Z_F = 4": {"module": 0.05, "z_flex": 200, "z_circular": 204, "omega_star": 1.15,
                                         "tooth": {"form": "custom", "points": [[x / 4, y / 4] for x, y in STRAIGHT]}},
     "band end of the default": {"omega_star": 0.98},
+    "double arc m 50": {"module": 50},
+    "asymmetric example": "asymmetric.json",
 }
+
+
+def _data(name):
+    """The design dict of a case; a string names one of docs/examples."""
+    data = DESIGNS[name]
+    if isinstance(data, str):
+        with open(os.path.join(os.path.dirname(__file__), "..", "..", "docs", "examples", data)) as f:
+            data = json.load(f)
+    return data
 
 
 @pytest.fixture(scope="module", params=sorted(DESIGNS))
@@ -25,7 +39,7 @@ def case(request):
     """(design, the default's working curves, placed outline (p, n, 2), phi): the
     outline of ``design`` swept against the curves of the design's own result, except
     the band end, swept against the default's (as the band is)."""
-    data = DESIGNS[request.param]
+    data = _data(request.param)
     own = run_design(Design.from_dict({k: v for k, v in data.items() if k != "omega_star"}
                                       if request.param.startswith("band") else data))
     d = Design.from_dict(data)
