@@ -36,6 +36,7 @@ designs kept out of the fit) plus the contact flattening of a line contact,
 Contact Mechanics, ch. 5).
 """
 import functools
+import math
 from collections import namedtuple
 
 import numpy as np
@@ -113,11 +114,24 @@ def pairs_at(design, outline, curves, progress=0.0, flank="right", reach=REACH):
     ``progress`` an array (P,): every tooth at each, in one search, the arrays P blocks
     of Z_F (:func:`meshes_over`)."""
     curves = getattr(curves, "full", curves)
-    z = design.z_flex
-    k = np.arange(z)
-    phi = (2 * np.pi * k / z)[None, :] - np.atleast_1d(np.asarray(progress, dtype=float))[:, None]
+    z_f = design.z_flex
+    # the wave repeats every pi: for an even Z_F, tooth k + Z_F / 2 stands at tooth k's
+    # phi and has its pair; the distinct teeth are searched, then repeated
+    repeat = math.gcd(z_f, 2)
+    k = np.arange(z_f // repeat)
+    s = np.atleast_1d(np.asarray(progress, dtype=float))
+    phi = (2 * np.pi * k / z_f)[None, :] - s[:, None]
     phi = ((phi + np.pi / 2) % np.pi - np.pi / 2).ravel()  # the wave each tooth is in
-    z = len(phi)  # pairs: Z_F per progress
+    pairs = _pairs_of(design, outline, curves, phi, flank, reach)
+    if repeat == 1:
+        return pairs
+    return Pairs(*[None if v is None else np.tile(v.reshape(len(s), 1, len(k)), (1, repeat, 1)).ravel()
+                   for v in pairs])
+
+
+def _pairs_of(design, outline, curves, phi, flank, reach):
+    """:func:`pairs_at` of flexspline teeth at the wave-generator angles ``phi`` (z,)."""
+    z = len(phi)
     wg = wave_generator(design)
     original = np.asarray(outline, dtype=float)
     outline, (seg, par) = densified(original, DENSE * design.module, where=True)
@@ -298,8 +312,9 @@ def root_thickness(outline):
     return float(widths(o, ROOT_LEVEL * (o[:, 1].max() - o[:, 1].min())))
 
 
-#: points of the integration along the tooth's height
-BEAM_POINTS = 200
+#: heights of the integration along the tooth (:func:`_beam_integrals`), from its root
+#: to its tip: 1e-3 of the tooth height apart (4e-4 of the module on the default)
+BEAM_POINTS = 4001
 
 #: the layer factor's integration: u = k s_f / 2 up to LAYER_U, LAYER_POINTS points
 LAYER_U = 400.0
@@ -418,29 +433,51 @@ def tooth_terms(design, height, alpha, outline, width=None, material=STEEL, dept
     - root slide: the root section slid by Q on that layer, cos^2 alpha 2 S / (pi E b)
       (:func:`slide_factor`; for ``depth`` None, a layer of SLIDE_DEPTH x s_f);
     - compression: the radial share's squeeze of the tooth, sin^2 alpha int_0^y
-      1 / (E b s) d eta."""
+      1 / (E b s) d eta.
+
+    The integrals of every height come from one table (:func:`_beam_integrals`): with
+    A = cos alpha y - sin alpha x_c the moment is A - cos alpha eta, so the bending is
+    12 / (E b) (A^2 J_0 - 2 A cos alpha J_1 + cos^2 alpha J_2), J_k(y) = int_0^y
+    eta^k / s^3 d eta."""
     e, nu = material
     g = e / (2 * (1 + nu))
     b = width or design.face_width
     o = np.asarray(outline, dtype=float)
     y = np.atleast_1d(np.maximum(height, 0.05 * design.module)).astype(float)
     alpha = np.broadcast_to(alpha, y.shape)
-    ca, sa = np.cos(alpha)[:, None], np.sin(alpha)[:, None]
-    x_c = 0.5 * widths(o, y)[:, None]
-    u = np.linspace(0.0, 1.0, BEAM_POINTS)
-    eta = y[:, None] * u[None, :]
-    s = np.minimum(widths(o, eta.ravel()).reshape(eta.shape), np.pi * design.module * 2)
-    s = np.maximum(s, 1e-3 * design.module)
-    moment = ca * (y[:, None] - eta) - sa * x_c
-    bend = _trapezoid(moment ** 2 / (e * b * s ** 3 / 12), eta, axis=1)
-    shear = ca[:, 0] ** 2 * _trapezoid(1.2 / (g * b * s), eta, axis=1)
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    x_c = 0.5 * widths(o, y)
+    j0_, j1_, j2_, j_inv = _beam_integrals(o, design.module, y)
+    lever = ca * y - sa * x_c  # A: the moment's lever at the root
+    bend = 12 * (lever ** 2 * j0_ - 2 * lever * ca * j1_ + ca ** 2 * j2_) / (e * b)
+    shear = ca ** 2 * 1.2 * j_inv / (g * b)
     s_f = root_thickness(o)
-    turn = 16 * (ca[:, 0] * y - sa[:, 0] * x_c[:, 0]) ** 2 / (np.pi * e * b * s_f ** 2) * layer_factor(depth, s_f, nu)
+    turn = 16 * lever ** 2 / (np.pi * e * b * s_f ** 2) * layer_factor(depth, s_f, nu)
     layer = SLIDE_DEPTH * s_f if depth is None or not np.isfinite(depth) else depth
-    slide = ca[:, 0] ** 2 * 2 * slide_factor(float(layer), float(s_f), nu) / (np.pi * e * b)
-    squeeze = sa[:, 0] ** 2 * _trapezoid(1.0 / (e * b * s), eta, axis=1)
+    slide = ca ** 2 * 2 * slide_factor(float(layer), float(s_f), nu) / (np.pi * e * b)
+    squeeze = sa ** 2 * j_inv / (e * b)
     out = np.stack([bend, shear, turn, slide, squeeze], axis=-1)
     return out if np.ndim(height) else out[0]
+
+
+def _beam_integrals(outline, module, heights):
+    """(J_0, J_1, J_2, I) at ``heights`` y (mm): J_k = int_0^y eta^k / s^3 d eta and
+    I = int_0^y 1 / s d eta over the outline's width s(eta) (:func:`widths`, held
+    within 1e-3 m and two pitches, 2 pi m) at eta above its root; the cumulative
+    trapezoid rule on BEAM_POINTS heights from the root up to the tip or the highest
+    y, linear between them."""
+    o = np.asarray(outline, dtype=float)
+    top = max(float(np.ptp(o[:, 1])), float(np.max(heights)))
+    eta = np.linspace(0.0, top, BEAM_POINTS)
+    s = np.clip(widths(o, eta), 1e-3 * module, 2 * np.pi * module)
+    cubed = 1.0 / s ** 3
+    step = np.diff(eta)
+
+    def cumulative(f):
+        return np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * step)])
+
+    table = [cumulative(f) for f in (cubed, eta * cubed, eta ** 2 * cubed, 1.0 / s)]
+    return [np.interp(heights, eta, t) for t in table]
 
 
 def tooth_compliance(design, height, alpha, outline, width=None, material=STEEL, depth=None):
@@ -463,13 +500,15 @@ def pair_compliance(design, pairs, width=None, material=STEEL, outline=None, dep
     outline = design.outline() if outline is None else outline
     depth = design.rim if depth is None else depth
     cs_depth = rims.outer_diameter(design, outer_diameter) / 2 - design.r_g
-    y_fs = np.maximum(pairs.height, 0.05 * design.module)
+    # pairs at the same height and angle (the teeth half a turn apart) are computed once
+    key, back = np.unique(np.column_stack([pairs.height, pairs.alpha]), axis=0, return_inverse=True)
+    y_fs = np.maximum(key[:, 0], 0.05 * design.module)
     tooth_height = 1.8 * design.module
     y_cs = np.maximum(tooth_height - y_fs, 0.05 * design.module)  # the circular spline's tooth, from its root
-    teeth = (tooth_compliance(design, y_fs, pairs.alpha, outline, b, material, depth=depth)
-             + tooth_compliance(design, y_cs, pairs.alpha, outline, b, material, depth=cs_depth))
+    teeth = (tooth_compliance(design, y_fs, key[:, 1], outline, b, material, depth=depth)
+             + tooth_compliance(design, y_cs, key[:, 1], outline, b, material, depth=cs_depth))
     contact = 4 * (1 - nu ** 2) / (np.pi * e * b)
-    return teeth + contact
+    return (teeth + contact)[np.ravel(back)]
 
 
 def tube_compliance(design, material=STEEL):
