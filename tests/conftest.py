@@ -43,3 +43,30 @@ def _children_of(pid):
 def child_pids():
     """The function :func:`_children_of`, for the tests of process trees."""
     return _children_of
+
+
+#: the FreeCAD version whose run of tests/run_all.sh takes the tests marked ``once_on``
+#: for another version ("0.20" on the host, "1.0" in the chroot); unset, every test runs
+SHARE_ENV = "FH_SHARE"
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers", "once_on(version): tests/run_all.sh runs this test on that FreeCAD version only (its "
+        "subject is not FreeCAD's: CalculiX's physics, a brute force of the test's own), its twin marked "
+        "for the other; a run of one version alone runs both")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under tests/run_all.sh (SHARE_ENV set), the ``once_on`` tests of the other
+    FreeCAD version are deselected: each runs once a suite, on one version."""
+    share = os.environ.get(SHARE_ENV)
+    if not share:
+        return
+    keep, drop = [], []
+    for item in items:
+        mark = item.get_closest_marker("once_on")
+        (drop if mark is not None and mark.args[0] != share else keep).append(item)
+    if drop:
+        config.hook.pytest_deselected(items=drop)
+        items[:] = keep

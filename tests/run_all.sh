@@ -11,19 +11,22 @@ ROOT=${FH_TRIXIE_ROOT:-/var/cache/freecad-harmonic/trixie}
 # The core tests (numpy and scipy, no FreeCAD) run once a run: the files below in the
 # chroot (Python 3.13, numpy 2), the other core files on the host (Python 3.11, numpy
 # 1.24), chosen so that both halves take about the same time. Every cad and gui test runs
-# on both FreeCAD versions. Tests named on the command line run whole on both; without the
-# chroot the host runs everything.
-CHROOT_CORE=(test_guarantee test_envelope test_wave_generators test_ratings test_hostile test_inputs
+# on both FreeCAD versions but the few marked once_on. Tests named on the command line
+# run whole on both; without the chroot the host runs everything.
+CHROOT_CORE=(test_envelope test_wave_generators test_ratings test_hostile test_inputs
              test_load test_outputs test_round_tip test_pancake test_pins test_exports)
-skip_in_chroot=() skip_on_host=()
+# The FreeCAD tests marked once_on (tests/conftest.py: CalculiX's physics, a brute force
+# of the test's own) run on the version they name only, with the whole suite.
+skip_in_chroot=() skip_on_host=() share_host="" share_chroot=""
 if [ $# -eq 0 ]; then
   set -- tests
+  share_host="FH_SHARE=0.20" share_chroot="FH_SHARE=1.0"
   for f in tests/core/test_*.py; do
     name=$(basename "$f" .py)
     if [[ " ${CHROOT_CORE[*]} " == *" $name "* ]]; then skip_on_host+=(--ignore="$f"); else skip_in_chroot+=(--ignore="$f"); fi
   done
 fi
-PYTEST=(-m pytest -q -rfEs -p no:cacheprovider --durations=15 "$@")
+PYTEST=(-m pytest -q -rfEs -p no:cacheprovider --durations=30 "$@")
 start=$(date +%s)
 minutes() { awk -v s="$1" 'BEGIN { printf "%.1f min", s / 60 }'; }
 
@@ -34,15 +37,15 @@ if [ -f "$ROOT/.freecad-harmonic-ready" ]; then
   cp -a . "$ROOT/work/freecad-harmonic"
   log=$(mktemp)
   args=$(printf ' %q' "${PYTEST[@]}" "${skip_in_chroot[@]}")
-  ( chroot "$ROOT" /bin/sh -c "cd /work/freecad-harmonic && python3$args" >"$log" 2>&1
+  ( chroot "$ROOT" /bin/sh -c "cd /work/freecad-harmonic && $share_chroot python3$args" >"$log" 2>&1
     echo $? >"$log.rc"; echo $(( $(date +%s) - start )) >"$log.time" ) &
   chroot_pid=$!
 fi
 
 echo "== host: Debian 12, FreeCAD 0.20 =="
 host_log=$(mktemp)
-[ -n "${chroot_pid:-}" ] || skip_on_host=()  # no chroot: the host runs every core test
-/usr/bin/python3 "${PYTEST[@]}" "${skip_on_host[@]}" 2>&1 | tee "$host_log"
+[ -n "${chroot_pid:-}" ] || { skip_on_host=(); share_host=""; }  # no chroot: the host runs every test
+env $share_host /usr/bin/python3 "${PYTEST[@]}" "${skip_on_host[@]}" 2>&1 | tee "$host_log"
 host_rc=${PIPESTATUS[0]}
 host_time=$(( $(date +%s) - start ))
 echo "== host: exit $host_rc after $(minutes $host_time) =="

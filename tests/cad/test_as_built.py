@@ -1,7 +1,7 @@
 """The drive as built meshes as computed: everything is measured on the solids.
 
 The default ring and cup drives are built, their circular spline and round (as made)
-flexspline written to STEP and read back. From the flexspline solid alone: the bore
+flexspline written to STEP and read back (the cup's flexspline taken as built). From the flexspline solid alone: the bore
 and the root circle (ring) or the tube wall behind the teeth (cup) give the neutral
 layer, the middle of the wall that bends; a section through the teeth gives the tooth
 outline in the tooth frame on that neutral layer. That tooth is then swept with the
@@ -121,14 +121,19 @@ def sweep(tooth, wg, boundary, module, count=1801):
     return best
 
 
-def built(doc, tmp_path, **props):
+def built(doc, tmp_path, through_step=("cs", "fs"), **props):
+    """(feature, design, circular spline, flexspline): the solids written to STEP and
+    read back (those named in ``through_step``; the others as the feature built them)."""
     obj = make_harmonic_drive(doc, ShowFlexspline=True, FlexsplineDeformed=False, **props)
     assert obj.Status.startswith("ok"), obj.Status
-    paths = {}
+    solids = {}
     for name, shape in (("cs", obj.Shape), ("fs", doc.getObject(obj.FlexsplineBody).Shape)):
-        paths[name] = str(tmp_path / f"{name}.step")
-        shape.exportStep(paths[name])
-    cs, fs = Part.read(paths["cs"]), Part.read(paths["fs"])
+        solids[name] = shape
+        if name in through_step:
+            path = str(tmp_path / f"{name}.step")
+            shape.exportStep(path)
+            solids[name] = Part.read(path)
+    cs, fs = solids["cs"], solids["fs"]
     assert cs.isValid() and fs.isValid() and len(fs.Solids) == 1
     return obj, obj.Proxy.result(obj).design, cs, fs
 
@@ -172,7 +177,9 @@ def test_default_ring_as_built_meshes_without_penetration(doc, tmp_path):
 
 
 def test_default_cup_as_built_meshes_without_penetration_at_every_section(doc, tmp_path):
-    obj, d, cs, fs = built(doc, tmp_path, BodyType="cup", Sections=5)
+    # the cup's flexspline as built: its STEP (97 MB of ruled polyline faces) took 18.5 s
+    # to read, and test_flexbody reads a smaller cup's back
+    obj, d, cs, fs = built(doc, tmp_path, ("cs",), BodyType="cup", Sections=5)
     m, w = d.module, d.face_width
     defl = DEFLECTION * m
     tube_z = w - d.length + 0.5 * (d.length - w)  # half-way between the diaphragm and the teeth

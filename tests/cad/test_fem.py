@@ -52,6 +52,7 @@ def run(doc, design, tmp_path, **settings):
     return fem.analyse(doc, design, result, curve, s, str(tmp_path / "work"))
 
 
+@pytest.mark.once_on("0.20")
 @needs_fem
 # Z_F up to 400 (r / t = Z_F / 4 up to 100): the ring's elements grow with Z_F, 1200 teeth
 # took 173 s and 386,000 nodes on the 2-core CI machine (400: 17 s), and drawn twice it
@@ -182,6 +183,7 @@ def test_cli_bad_setting_is_one_line_exit_2(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.once_on("1.0")
 @needs_fem
 def test_odd_tooth_count_takes_the_whole_ring_and_both_waves_agree(doc, tmp_path):
     # Z_F odd: no mirror plane through the axes, the whole ring is solved; the two waves

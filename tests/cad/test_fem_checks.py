@@ -54,6 +54,7 @@ FLANK = (0.3, 0.95)
 ROOT_WITHIN = 0.15
 
 
+@pytest.mark.once_on("0.20")
 @settings(max_examples=4, deadline=None, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(seed=st.integers(0, 2 ** 32 - 1))

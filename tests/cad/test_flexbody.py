@@ -208,7 +208,10 @@ def test_coned_body_deforms_at_the_open_end_only(body_design):
     d, r = body_design
     solid = flexbody.flexspline_body(d, r, r.figures["sections"], lambda o: tooth(d, o), deformed=True)
     z_top = d.face_width
-    top = solid.slice(App.Vector(0, 0, 1), z_top - 1e-3)
+    # the open end's cap, the faces in the plane z = b (a slice just below it took 16 s:
+    # OCC cuts each ruled tooth face's polyline slowly)
+    top = [f for f in solid.Faces if abs(f.BoundBox.ZMin - z_top) < 1e-9 and abs(f.BoundBox.ZMax - z_top) < 1e-9]
+    assert len(top) >= d.z_flex
     bb = Part.Compound(top).BoundBox
     assert bb.YLength > bb.XLength + d.module  # the major axis sits on Y
     rear = solid.slice(App.Vector(0, 0, 1), d.face_width - d.length + 0.05 * d.length)
