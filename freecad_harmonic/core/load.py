@@ -112,11 +112,10 @@ def pairs_at(design, outline, curves, progress=0.0, flank="right", reach=REACH):
     of the tooth's loaded side that the twist closes first (:func:`_closing_vertex`,
     :func:`_contact`), exact for every pair that closes within ``reach`` (rad).
     ``progress`` an array (P,): every tooth at each, in one search, the arrays P blocks
-    of Z_F (:func:`meshes_over`)."""
+    of Z_F (:func:`meshes_over`). The wave repeats every pi: for an even Z_F the teeth
+    k and k + Z_F / 2 share their phi and their pair, which is found once."""
     curves = getattr(curves, "full", curves)
     z_f = design.z_flex
-    # the wave repeats every pi: for an even Z_F, tooth k + Z_F / 2 stands at tooth k's
-    # phi and has its pair; the distinct teeth are searched, then repeated
     repeat = math.gcd(z_f, 2)
     k = np.arange(z_f // repeat)
     s = np.atleast_1d(np.asarray(progress, dtype=float))

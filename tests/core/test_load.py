@@ -370,3 +370,30 @@ def test_each_pair_closes_where_a_fine_brute_force_says(data, progress, flank):
     mine = (pairs.gap / pairs.arm)[reach]
     assert np.all(mine <= brute + 1e-4 * np.abs(brute) + 1e-12)
     assert np.all(mine >= brute - 5e-3 * np.abs(brute) - 1e-12)
+
+
+@pytest.mark.parametrize("data", [{}, {"z_flex": 201, "z_circular": 203}])
+def test_the_twin_teeth_half_a_turn_apart_are_found_as_at_their_own_angle(data):
+    """pairs_at finds the pair of each distinct phi once (for an even Z_F, tooth
+    k + Z_F / 2 stands at tooth k's phi): every pair that closes within REACH equals
+    the search of every tooth at its own phi (phi computed as the brute force of
+    _placed_sides does), to rounding (a pair beyond REACH keeps a vertex that the
+    pruning of its batch leaves); the compliance of the repeated pairs equals each
+    pair's own."""
+    d = Design.from_dict(data)
+    r = run_design(d)
+    curves = coning.working_curves(r)
+    progress = 0.007
+    got = load.pairs_at(d, r.outline, curves, progress)
+    phi = (2 * np.pi * np.arange(d.z_flex) / d.z_flex - progress + np.pi / 2) % np.pi - np.pi / 2
+    each = load._pairs_of(d, r.outline, curves.full, phi, "right", load.REACH)
+    assert np.allclose(got.phi, each.phi, rtol=0, atol=1e-12)
+    near = (each.arm > 0) & (each.gap < load.REACH * each.arm)
+    assert near.sum() > 20 and np.array_equal(near, (got.arm > 0) & (got.gap < load.REACH * got.arm))
+    for field in ("gap", "arm", "alpha", "height", "radial", "kappa"):
+        assert np.allclose(getattr(got, field)[near], getattr(each, field)[near], rtol=1e-9,
+                           atol=1e-12 * d.module), field
+    comp = load.pair_compliance(d, got)
+    one = np.array([load.pair_compliance(d, load.Pairs(*[None if v is None else v[i:i + 1] for v in got]))[0]
+                    for i in range(0, d.z_flex, 37)])
+    assert np.allclose(comp[::37], one, rtol=1e-12, atol=0)
