@@ -79,7 +79,8 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
     report = {
         "design": design.to_dict(), "derived": d.derived(), "model": MODEL, "psi_deg": psi_deg,
         "material": {"youngs_modulus_MPa": material[0], "poisson_ratio": material[1]},
-        "torques": [{"torque_Nm": c.torque / 1e3, "twist_arcsec": c.twist * ARCSEC, "loaded_pairs": c.loaded,
+        "torques": [{"torque_Nm": c.torque / 1e3, "twist_arcsec": c.twist * ARCSEC, "twist_rad": c.twist,
+                     "mesh_twist_rad": c.mesh_twist, "loaded_pairs": c.loaded,
                      "max_force_N": c.max_force, "forces_N": c.forces, "max_contact_pressure_MPa": p,
                      "radial_load_N": w, "rim_lift_mm": mesh.c_r * w,
                      "fatigue_safety": (mesh.fatigue(c.torque) if c.torque >= 0 and "fatigue" not in unchecked

@@ -90,9 +90,16 @@ def test_load_command_writes_forces_that_balance(tmp_path):
                           cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     report = json.loads((out / "report.json").read_text())
-    arm = np.array(report["pairs"]["lever_arm_mm"])
-    last = report["torques"][-1]
-    assert np.sum(np.array(last["forces_N"]) * arm) == pytest.approx(last["torque_Nm"] * 1e3, rel=1e-9)
+    pairs = report["pairs"]
+    arm, gap, comp = (np.array(pairs[k]) for k in ("lever_arm_mm", "gap_mm", "compliance_mm_per_N"))
+    for row in report["torques"][1:]:
+        forces = np.array(row["forces_N"])
+        assert np.sum(forces * arm) == pytest.approx(row["torque_Nm"] * 1e3, rel=1e-9)
+        # each force from the exported pair and the mesh twist, as a reader would check it
+        expected = np.maximum(arm * row["mesh_twist_rad"] - gap, 0.0) / comp
+        assert np.allclose(forces, expected, rtol=1e-9, atol=1e-9 * forces.max())
+        assert row["twist_arcsec"] == pytest.approx(np.degrees(row["twist_rad"]) * 3600, rel=1e-12)
+        assert row["twist_rad"] >= row["mesh_twist_rad"] > 0
     assert (out / "load.png").stat().st_size > 20000
     for bad in ("0:20", "0:nan:3", "5:1:3", "0:20:1.5"):
         proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "load", "--torque", bad, "--out",
