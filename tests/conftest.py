@@ -53,7 +53,7 @@ SHARE_ENV = "FH_SHARE"
 def pytest_configure(config):
     config.addinivalue_line(
         "markers", "once_on(version): tests/run_all.sh runs this test on that FreeCAD version only (its "
-        "subject is not FreeCAD's: CalculiX's physics, a brute force of the test's own), its twin marked "
+        "subject is not FreeCAD's but CalculiX's physics), its twin marked "
         "for the other; a run of one version alone runs both")
 
 
