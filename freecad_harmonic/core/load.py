@@ -40,6 +40,7 @@ import math
 from collections import namedtuple
 
 import numpy as np
+from scipy.integrate import cumulative_trapezoid
 from scipy.special import j0
 
 from . import rims
@@ -464,18 +465,13 @@ def _beam_integrals(outline, module, heights):
     I = int_0^y 1 / s d eta over the outline's width s(eta) (:func:`widths`, held
     within 1e-3 m and two pitches, 2 pi m) at eta above its root; the cumulative
     trapezoid rule on BEAM_POINTS heights from the root up to the tip or the highest
-    y, linear between them."""
+    y (scipy's cumulative_trapezoid), linear between them."""
     o = np.asarray(outline, dtype=float)
     top = max(float(np.ptp(o[:, 1])), float(np.max(heights)))
     eta = np.linspace(0.0, top, BEAM_POINTS)
     s = np.clip(widths(o, eta), 1e-3 * module, 2 * np.pi * module)
     cubed = 1.0 / s ** 3
-    step = np.diff(eta)
-
-    def cumulative(f):
-        return np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * step)])
-
-    table = [cumulative(f) for f in (cubed, eta * cubed, eta ** 2 * cubed, 1.0 / s)]
+    table = cumulative_trapezoid([cubed, eta * cubed, eta ** 2 * cubed, 1.0 / s], eta, initial=0.0)
     return [np.interp(heights, eta, t) for t in table]
 
 

@@ -1,13 +1,14 @@
 """The drive as built meshes as computed: everything is measured on the solids.
 
 The default ring and cup drives are built, their circular spline and round (as made)
-flexspline written to STEP and read back (the cup's flexspline taken as built). From the flexspline solid alone: the bore
-and the root circle (ring) or the tube wall behind the teeth (cup) give the neutral
-layer, the middle of the wall that bends; a section through the teeth gives the tooth
-outline in the tooth frame on that neutral layer. That tooth is then swept with the
-wave generator (the measured neutral radius, w0 = omega* m, for a cup the coning law
-at the section's z) against a section of the circular-spline solid, densely in phi
-and refined around the worst angle: no penetration over 2.5e-4 m anywhere.
+flexspline written to STEP and read back (the cup's flexspline taken as built). From
+the flexspline solid alone: the bore and the root circle (ring) or the tube wall behind
+the teeth (cup) give the neutral layer, the middle of the wall that bends; a section
+through the teeth gives the tooth outline in the tooth frame on that neutral layer.
+That tooth is then swept with the wave generator (the measured neutral radius,
+w0 = omega* m, for a cup the coning law at the section's z) against a section of the
+circular-spline solid, densely in phi and refined around the worst angle: no
+penetration over 2.5e-4 m anywhere.
 
 Nothing of the engine's envelope, fit or check is used here: the kinematics are the
 wave-generator poses, the distances come from dense polylines of the STEP edges.
