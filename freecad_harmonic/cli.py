@@ -498,11 +498,12 @@ def cmd_load(args):
     staging = outputs.Staging(args.out, _inputs(args, data))
     result = run_design(design)
     checks = mesh = None
-    if args.fem_check:  # first, so that a custom tooth's fatigue limit can take CalculiX's root stress
+    if args.fem_check:  # first, so that the rating's fatigue limit takes CalculiX's root stress
         mesh = load_report.mesh_at(result, args.psi or 0.0, settings, outer)
         checks = _fem_checks(result, mesh, outer, settings)
-        if "fatigue" in mesh.unchecked():  # the closed form cannot vouch for it here
-            mesh.take_root_stress(checks["tooth_flank"]["height_mm"], checks["tooth_flank"]["root_stress_fem"])
+        # the FEM the user asked for is the reference: on any tooth (the closed form is
+        # within its fit's -13..+16 % on the built-in forms, and cannot vouch for a custom one)
+        mesh.take_root_stress(checks["tooth_flank"]["height_mm"], checks["tooth_flank"]["root_stress_fem"])
     run = load_report.build(design, result, torques, args.psi or 0.0, t1, t2, te_torque, settings, outer,
                             args.required * 1e3 if args.required is not None else None, mesh)
     report = run.report
@@ -626,7 +627,8 @@ def parser():
                     help="the torque the drive must carry: the Load verdict fails when the rated torque is below it")
     ld.add_argument("--fem-check", action="store_true",
                     help="check the rim's, the tooth's (at the most loaded pair's contact height) and a cup's or "
-                         "hat's tube compliance against CalculiX models (Gmsh and CalculiX needed; 10-40 s)")
+                         "hat's tube compliance against CalculiX models, and rate fatigue with CalculiX's "
+                         "tooth-root stress (Gmsh and CalculiX needed; 10-40 s)")
     ld.set_defaults(func=cmd_load)
     from .core.stress import PARAMS as STRESS_PARAMS
 

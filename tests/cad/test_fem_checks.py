@@ -119,7 +119,7 @@ def test_a_thick_rim_gets_a_longer_row():
 def test_the_load_command_runs_the_checks(tmp_path):
     """`load --fem-check` on the default cup: every check in report.json, each within the
     bound docs/load.md states for it (rim, tube and tooth within 10 %, the tooth also at
-    every height over the loaded flank)."""
+    every height over the loaded flank), and the rating's fatigue limit CalculiX's."""
     import json
     import os
     import subprocess
@@ -130,8 +130,12 @@ def test_the_load_command_runs_the_checks(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "freecad_harmonic", "load", "--body-type", "cup", "--torque", "0:20:3", "--fem-check",
                            "--out", str(out)], cwd=root, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    checks = json.loads((out / "report.json").read_text())["fem_checks"]
+    report = json.loads((out / "report.json").read_text())
+    checks = report["fem_checks"]
     assert set(checks) == {"rim", "tube", "tooth", "tooth_root", "tooth_flank", "fatigue"}
+    # the rating takes the FEM asked for on a built-in tooth as well
+    assert report["rating"]["root_stress_from"].startswith("CalculiX")
+    assert report["rating"]["limits_Nm"]["fatigue"] == pytest.approx(checks["fatigue"]["fem_Nm"], rel=1e-9)
     for name in ("rim", "tube", "tooth"):
         assert checks[name]["formula"] / checks[name]["fem"] == pytest.approx(1.0, abs=0.10), name
     # the root stress's closed form (core.tooth_root) within the bound its CalculiX test
