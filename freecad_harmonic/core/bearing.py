@@ -49,25 +49,35 @@ Strength of Materials II, 1956, art. 19, for the n >= 2 terms)
 
 (the n = 1 term, a shift of the whole ring, is held by the cam). The tooth forces' radial
 resultant W (:func:`.ratings.radial_load`) pushes the ring in at both major axes;
-ball j at psi_j pushes it out by Q_j >= 0. With the cam and inner ring rigid, ball j
-is compressed by the ring's inward displacement there,
+ball j at psi_j pushes it out by Q_j >= 0. The cam (rigid, with its inner ring) stands
+out of the undeformed circle by the wave generator's radial displacement w(psi)
+(:func:`.stress.radial_displacement`, its mean left out: the bent ring keeps its
+length, and a linear ring would read the mean, of second order in w0, as a stretch), so
+ball j is compressed by
 
-    u_j = W (g(psi_j) + g(psi_j - pi)) - sum_k g(psi_j - psi_k) Q_k = C Q_j^(2/3)   (Q_j > 0)
-    u_j <= 0                                                                       (Q_j = 0)
+    u_j = w(psi_j) + W (g(psi_j) + g(psi_j - pi)) - sum_k g(psi_j - psi_k) Q_k
+        = C Q_j^(2/3)   (Q_j > 0),       u_j <= 0   (Q_j = 0)
 
 which is the minimum of the complementary energy
-Pi(Q) = Q.G.Q / 2 - W Q.g + 3/5 C sum Q_j^(5/3) over Q >= 0 (convex: G is a
-flexibility), solved by Newton's method (:func:`ball_loads`). The bearing's give at the major axis is
-the ring's inward displacement under the load, u(0); it is taken with a ball under
-the major axis and with the major axis between two balls, whichever is larger.
+Pi(Q) = Q.G.Q / 2 - (w + W g).Q + 3/5 C sum Q_j^(5/3) over Q >= 0 (convex: G is a
+flexibility), solved by Newton's method (:func:`ball_loads`). At W = 0 these are the
+cam's preload of the balls, which bends the ring into the wave generator's shape
+(:func:`preload`). The bearing's give at the major axis is how much further in the
+load moves the ring there, u(0) under W less u(0) under the preload alone; it is taken
+with a ball under the major axis and with the major axis between two balls, whichever
+is larger. Hertz contacts stiffen with load, so the preload lessens the give; on the
+default drive it is small (the ring over the balls, the flexspline's rim and the outer
+ring, bends into the ellipse under a fraction of a newton a ball).
 
 Static capacity. A ball's largest pressure p0 = 3 Q / (2 pi a b) (the inner contact's,
 the higher) is held to STATIC_LIMIT, the contact stress at which ISO 76 sets a radial
 ball bearing's static load rating (4200 MPa; the permanent set there is 1e-4 D_w).
 
-Left out: the cam's preload of the balls (the ovalised ring presses on them before any
-torque; Hertz contacts stiffen with load, so the give from zero load is an upper bound
-of this part) and the cam's own give. Rollers and discs (``two_rollers``,
+The static check takes each ball's whole load, preload included.
+
+Left out: the cam's own give (a solid plug; under the default cup's load at ratcheting,
+171 N on 20 mm of face width, a steel disc's diametral compression is of the order of
+0.1 um against the 310 um meshing depth: docs/load.md). Rollers and discs (``two_rollers``,
 ``four_rollers``, ``disc``) carry no such bearing: their give is 0 (rigid).
 """
 import functools
@@ -80,7 +90,7 @@ from scipy.special import ellipe, ellipk
 
 from .errors import DesignError
 from .material import STEEL
-from .stress import curvature_change
+from .stress import curvature_change, radial_displacement
 
 #: the default ball diameter D_w = BALL_SHARE t_b
 BALL_SHARE = 0.6
@@ -101,11 +111,43 @@ NEWTON_STEPS = 100
 #: the wave generators that run on this bearing (the others are taken rigid)
 WITH_BEARING = ("ellipse", "cosine", "cam", "cam_polynomial")
 
-Bearing = namedtuple("Bearing", "balls ball_diameter pitch_radius ring bore contact ei ea pressure")
+Bearing = namedtuple("Bearing", "balls ball_diameter pitch_radius ring bore contact ei ea pressure shape",
+                     defaults=((),))
 """balls Z_b, ball_diameter D_w (mm), pitch_radius r_pw (mm), ring thickness t_o of each
 ring (mm), bore r_bore (mm), contact C (mm / N^(2/3), both contacts of a ball), ei and ea
 of the ring over the balls (N mm^2, N), pressure P of the inner contact, the higher
-(MPa / N^(1/3): p0 = P Q^(1/3))."""
+(MPa / N^(1/3): p0 = P Q^(1/3)); shape: the cam's radial displacement w(psi) (mm) as
+((n, a_n, b_n), ...), w = sum a_n cos n psi + b_n sin n psi (:func:`cam_shape`; empty:
+a round cam, no preload)."""
+
+#: samples of one wave (pi) of w for its Fourier series, and the smallest harmonic kept
+#: (x the largest |w|)
+SHAPE_SAMPLES = 4096
+SHAPE_TAIL = 1e-12
+
+
+def cam_shape(design):
+    """The wave generator's radial displacement w(psi) of the bearing's ring (mm, psi from
+    the major axis) as the terms (n, a_n, b_n) of its Fourier series, mean left out
+    (module docstring): two waves, so n is even; harmonics below SHAPE_TAIL of the
+    largest |w| are dropped."""
+    m = SHAPE_SAMPLES
+    psi = -np.pi / 2 + np.pi * np.arange(m) / m
+    w = radial_displacement(design, psi)
+    c = np.fft.rfft(w) / m * 2  # harmonic k of the period pi is n = 2k of the turn
+    c = c * np.exp(-1j * 2 * np.arange(len(c)) * -np.pi / 2)  # sampled from -pi/2, not 0
+    keep = np.abs(c) > SHAPE_TAIL * float(np.abs(w).max())
+    keep[0] = False  # the mean
+    return tuple((2 * k, float(c[k].real), float(-c[k].imag)) for k in np.flatnonzero(keep[: m // 2]))
+
+
+def imposed(bearing, angle):
+    """w(angle) (mm) of the bearing's cam shape at the angles (rad) from the major axis."""
+    angle = np.asarray(angle, dtype=float)
+    out = np.zeros(angle.shape)
+    for n, a, b in bearing.shape:
+        out += a * np.cos(n * angle) + b * np.sin(n * angle)
+    return out
 
 
 def geometry(design):
@@ -194,7 +236,7 @@ def of(design, youngs_modulus=STEEL[0]):
     b, s, e_b = design.face_width, design.rim, STEEL[0]
     ei = b * (youngs_modulus * s ** 3 + e_b * ring ** 3) / 12
     ea = b * (youngs_modulus * s + e_b * ring)
-    return Bearing(balls, ball, r_pw, ring, bore, c_in + c_out, ei, ea, max(p_in, p_out))
+    return Bearing(balls, ball, r_pw, ring, bore, c_in + c_out, ei, ea, max(p_in, p_out), cam_shape(design))
 
 
 def green(bearing, angle):
@@ -209,30 +251,31 @@ def green(bearing, angle):
 
 @functools.lru_cache(maxsize=16)
 def _influence(bearing, offset):
-    """(G, g): the ring's flexibility between the balls (mm/N, circulant) and its
-    displacement at each ball per newton at both major axes (mm/N)."""
+    """(G, g, w): the ring's flexibility between the balls (mm/N, circulant), its
+    displacement at each ball per newton at both major axes (mm/N) and the cam's
+    displacement at each ball (mm)."""
     z = bearing.balls
     psi = offset + 2 * math.pi * np.arange(z) / z
     ring = green(bearing, 2 * math.pi * np.arange(z) / z)  # g(psi_j - psi_k) depends on j - k only
     flex = ring[(np.arange(z)[:, None] - np.arange(z)[None, :]) % z]
-    return flex, green(bearing, psi) + green(bearing, psi - math.pi)
+    return flex, green(bearing, psi) + green(bearing, psi - math.pi), imposed(bearing, psi)
 
 
 def ball_loads(bearing, load, offset=0.0):
-    """(Q, u): each ball's load (N) and the ring's inward displacement at each ball (mm)
-    under the radial load ``load`` W (N) at both major axes, ball 0 at angle ``offset``
-    (rad) from the major axis.
+    """(Q, u): each ball's load (N) and compression (mm; negative: the ring lifted off
+    it) under the radial load ``load`` W >= 0 (N) at both major axes and the cam's
+    preload, ball 0 at angle ``offset`` (rad) from the major axis.
 
-    Solved for the displacements: with Q(u) = (max(u, 0) / C)^(3/2) the conditions of
-    the module docstring are the one equation R(u) = u + G Q(u) - W g = 0, smooth
+    Solved for the compressions: with Q(u) = (max(u, 0) / C)^(3/2) the conditions of
+    the module docstring are the one equation R(u) = u + G Q(u) - (w + W g) = 0, smooth
     (dQ/du = 3/2 u^(1/2) / C^(3/2) vanishes at contact), whose Jacobian I + G diag(dQ/du)
     Newton's method takes to the root, halving a step that does not shrink |R|. Its
     loads are those of the complementary energy's minimum (:func:`ball_loads_by_energy`,
     tested to 1e-4 of the largest), in a twelfth of the time (benchmarks/bench_load.py)."""
     z = bearing.balls
-    flex, unit_push = _influence(bearing, offset)
-    push = load * unit_push
-    if load <= 0:
+    flex, unit_push, cam = _influence(bearing, offset)
+    push = max(load, 0.0) * unit_push + cam
+    if not np.any(push > 0):
         return np.zeros(z), push
     c15 = bearing.contact ** 1.5
     u = push.copy()
@@ -268,14 +311,15 @@ def ball_loads_by_energy(bearing, load, offset=0.0):
     the complementary energy Q.G.Q / 2 - W Q.g + 3/5 C sum Q^(5/3) over Q >= 0 (scipy's
     L-BFGS-B, the unknowns in units of W / Z_b). Slower; kept for the tests and the
     benchmark that measure Newton's method against it."""
-    flex, unit = _influence(bearing, offset)
-    scale = load / bearing.balls
+    flex, unit, cam = _influence(bearing, offset)
+    push = load * unit + cam
+    scale = float(np.abs(push).max() / np.abs(flex).max()) / bearing.balls
 
     def energy(x):
         q = np.maximum(x, 0.0) * scale
         fq = flex @ q
-        return (0.5 * q @ fq - load * unit @ q + 0.6 * bearing.contact * np.sum(q ** (5 / 3)),
-                (fq - load * unit + bearing.contact * q ** (2 / 3)) * scale)
+        return (0.5 * q @ fq - push @ q + 0.6 * bearing.contact * np.sum(q ** (5 / 3)),
+                (fq - push + bearing.contact * q ** (2 / 3)) * scale)
     found = minimize(energy, np.ones(bearing.balls), jac=True, method="L-BFGS-B",
                      bounds=[(0.0, None)] * bearing.balls, options={"ftol": 1e-16, "gtol": 1e-14, "maxiter": 20000})
     return np.maximum(found.x, 0.0) * scale
@@ -283,20 +327,35 @@ def ball_loads_by_energy(bearing, load, offset=0.0):
 
 def give(bearing, load):
     """The bearing's radial give at the major axis (mm) under W = ``load`` (N) at each
-    major axis: the ring's inward displacement under the load, the larger of a ball
-    under the major axis and the major axis between two balls (module docstring)."""
+    major axis: how much further in than under the cam's preload alone the load moves
+    the ring there, the larger of a ball under the major axis and the major axis between
+    two balls (module docstring)."""
     if bearing is None or load <= 0:
         return 0.0
-    return max(load * under - float(ring @ ball_loads(bearing, load, offset)[0])
+    return max(load * under - float(ring @ (ball_loads(bearing, load, offset)[0] - preload(bearing, offset)))
                for offset, under, ring in _at_major_axis(bearing))
+
+
+@functools.lru_cache(maxsize=16)
+def _preload(bearing, offset):
+    q = ball_loads(bearing, 0.0, offset)[0]
+    q.setflags(write=False)
+    return q
+
+
+def preload(bearing, offset=0.0):
+    """Each ball's load (N) from the cam alone (W = 0), ball 0 at ``offset`` (rad) from
+    the major axis: what bends the ring over the balls into the wave generator's shape."""
+    return _preload(bearing, float(offset))
 
 
 def pressure(bearing, load):
     """The largest Hertz pressure p0 (MPa) of the balls under W = ``load`` (N) at each
-    major axis, over both ball positions of :func:`give` (0 without a bearing)."""
-    if bearing is None or load <= 0:
+    major axis and the cam's preload, over both ball positions of :func:`give` (0
+    without a bearing)."""
+    if bearing is None:
         return 0.0
-    most = max(float(ball_loads(bearing, load, offset)[0].max()) for offset, _, _ in _at_major_axis(bearing))
+    most = max(float(ball_loads(bearing, max(load, 0.0), offset)[0].max()) for offset, _, _ in _at_major_axis(bearing))
     return bearing.pressure * most ** (1 / 3)
 
 

@@ -21,8 +21,9 @@ the two reach the meshing depth h_m:
 
     c_r W* + u_b(W*) = h_m,   the ratcheting torque T_r: W(T_r) = W*
 
-The cam, the teeth's own radial give and the cam's preload of the balls are left out
-(:mod:`.bearing`); rollers and discs are taken as rigid.
+The balls carry the cam's preload (it bends the ring into the wave generator's shape)
+before any torque, and u_b is the give beyond it. The cam's own give and the teeth's
+radial give are left out (:mod:`.bearing`); rollers and discs are taken as rigid.
 
 Fatigue at torque (closed form; the FEM of :mod:`.stress` is at zero torque). At the
 tooth root, y = e - h_r outside the neutral layer, the wave generator bends the rim
@@ -250,8 +251,11 @@ class Mesh:
         return _first(lambda t: self.fatigue(t, per_newton) < SAFETY["fatigue"])
 
     def bearing_torque(self):
-        """The largest torque (N mm) at which the bearing's balls keep their static limit."""
+        """The largest torque (N mm) at which the bearing's balls keep their static limit
+        (0 where the cam's preload alone passes it)."""
         allowed = bearing.STATIC_LIMIT / SAFETY["bearing"]
+        if bearing.pressure(self.bearing, 0.0) > allowed:
+            return 0.0
         hi = 1.0
         while bearing.pressure(self.bearing, hi) <= allowed:
             hi *= 4

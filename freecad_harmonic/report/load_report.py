@@ -22,8 +22,8 @@ MODEL = ("pairs around the whole circumference, gaps and normals from the exact 
 RATING_MODEL = ("ratcheting: the radial resultant of the pair forces at each major axis pushes the circular "
                 "spline's rim out (an annulus in plane stress, Michell's series) and the flexspline in on the wave "
                 "generator's flexible bearing (Hertz ball contacts under the ring of its outer ring and the "
-                "flexspline's rim) until the two gives reach the meshing depth (cam rigid; rollers and discs "
-                "rigid); "
+                "flexspline's rim, preloaded by the cam that bends it into the wave generator's shape) until "
+                "the two gives reach the meshing depth (cam rigid; rollers and discs rigid); "
                 "contact: Hertz line contact from the exact flank curvatures; fatigue: Goodman at the "
                 "tooth root with the wave generator's bending, the loaded tooth's root stress (its "
                 "fillet's, from the outline as built: a closed form fitted to CalculiX) and the wall's "
@@ -101,6 +101,7 @@ def build(design, result, torques, psi_deg, t1, t2, te_torque, settings, outer_d
                                       "balls": held.balls, "ball_diameter_mm": held.ball_diameter,
                                       "pitch_diameter_mm": 2 * held.pitch_radius, "ring_thickness_mm": held.ring,
                                       "contact_mm_per_N2_3": held.contact,
+                                      "preload_N": float(bearing.preload(held).max()),
                                       "static_limit_MPa": bearing.STATIC_LIMIT}},
                    "lost_motion_arcmin": lost * ARCSEC / 60 if lost is not None else None,
                    "lost_motion_at_Nm": load.LOST_MOTION_SHARE * rated / 1e3 if rated else None,

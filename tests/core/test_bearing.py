@@ -141,13 +141,57 @@ def test_the_ball_loads_keep_their_contact_conditions():
 
 
 def test_the_ball_loads_minimise_the_complementary_energy():
-    """A second method: the ball loads that minimise Q.G.Q / 2 - W Q.g + 3/5 C sum Q^(5/3)
-    over Q >= 0 (scipy's L-BFGS-B) are Newton's, to 1e-4 of the largest."""
+    """A second method: the ball loads that minimise Q.G.Q / 2 - (w + W g).Q + 3/5 C sum
+    Q^(5/3) over Q >= 0 (scipy's L-BFGS-B) are Newton's, to 1e-4 of the largest, the
+    cam's preload alone (W = 0) included."""
     held = bearing.of(Design(module=0.5, z_flex=120, z_circular=122))
-    for load in (20.0, 2000.0):
+    for load in (0.0, 20.0, 2000.0):
         for offset in (0.0, math.pi / held.balls):
             q = bearing.ball_loads(held, load, offset)[0]
             assert np.abs(bearing.ball_loads_by_energy(held, load, offset) - q).max() < 1e-4 * q.max()
+
+
+def test_the_cam_shape_is_the_wave_generators_displacement():
+    """The cam's Fourier terms give back w(psi) less its mean, sampled directly at angles
+    none of the series' samples hit, for each wave generator that runs on a bearing."""
+    from freecad_harmonic.core.stress import radial_displacement
+    psi = np.linspace(-math.pi, math.pi, 1001) + 1e-3
+    for kind in bearing.WITH_BEARING:
+        d = Design(wave_generator=kind)
+        held = bearing.of(d)
+        mean = float(np.mean(radial_displacement(d, np.linspace(-math.pi / 2, math.pi / 2, 20000, endpoint=False))))
+        assert np.abs(bearing.imposed(held, psi) - (radial_displacement(d, psi) - mean)).max() < 1e-9 * d.module, kind
+        assert all(n % 2 == 0 and n >= 2 for n, _, _ in held.shape)
+
+
+def test_the_preload_bends_the_ring_into_the_cams_shape():
+    """Under the cam alone (W = 0) a loaded ball is compressed by C Q^(2/3), the cam's
+    displacement less the ring's outward one, sum_k g(psi_j - psi_k) Q_k; the ring lifts
+    off the balls about the minor axes (it cannot be pulled in); both major axes carry
+    the same share; a round cam (no shape) loads no ball."""
+    held = bearing.of(Design(body_type="cup"))
+    z = held.balls
+    psi = 2 * math.pi * np.arange(z) / z
+    q = bearing.preload(held)
+    ring = bearing.green(held, psi[:, None] - psi[None, :]) @ q
+    on = q > 1e-9 * q.max()
+    compression = bearing.imposed(held, psi) - ring
+    assert np.allclose(compression[on], held.contact * q[on] ** (2 / 3), rtol=1e-5, atol=1e-9)
+    assert np.all(compression[~on] <= 1e-9)
+    minor = np.abs(np.cos(psi)) < 0.3  # within about 17 deg of the minor axes
+    assert on[psi < 0.2].all() and not on[minor].any()
+    assert np.allclose(q, np.roll(q, z // 2), rtol=1e-9, atol=1e-12 * q.max())
+    assert not bearing.preload(held._replace(shape=())).any()
+
+
+def test_the_preload_lessens_the_give():
+    """Hertz contacts stiffen with load: from the cam's preload the same W gives less
+    than from a round cam's zero, and the difference falls as W outgrows the preload."""
+    held = bearing.of(Design())
+    round_cam = held._replace(shape=())
+    small, large = 5.0 * bearing.preload(held).max(), 5000.0
+    short = [1 - bearing.give(held, w) / bearing.give(round_cam, w) for w in (small, large)]
+    assert 0 < short[1] < short[0] < 1
 
 
 def test_a_ring_that_only_stretches_shares_the_load_evenly():
@@ -155,7 +199,7 @@ def test_a_ring_that_only_stretches_shares_the_load_evenly():
     the same Q, and u = R (2 W - Z_b Q) / (2 pi EA) = C Q^(2/3) (one equation, solved
     here by bisection) is the give."""
     from scipy.optimize import brentq
-    held = bearing.of(Design())._replace(ei=1e30)
+    held = bearing.of(Design())._replace(ei=1e30, shape=())  # a round cam: no preload
     load, z = 300.0, held.balls
     hoop = lambda q: held.bore * (2 * load - z * q) / (2 * math.pi * held.ea)  # noqa: E731
     q = brentq(lambda q: hoop(q) - held.contact * q ** (2 / 3), 0.0, 2 * load / z, xtol=1e-14)
