@@ -250,3 +250,17 @@ def test_bad_balls_are_refused_in_one_line():
         Design(bearing_balls=500)
     assert bearing.geometry(Design(bearing_balls=12, ball_diameter=1.5))[:2] == (12, 1.5)
     assert Design(wave_generator="two_rollers", bearing_balls=500).bearing_balls == 500  # no bearing: not checked
+
+
+def test_a_preload_past_the_static_limit_leaves_no_torque():
+    """A rim of 5 m bends into the wave generator's shape only under ball loads whose
+    Hertz pressure passes ISO 76's limit before any torque: the bearing allows 0 N m.
+    The same rim over a round cam (no preload) would allow some."""
+    from freecad_harmonic.core.pipeline import run_design
+    design = Design(module=0.5, z_flex=100, z_circular=102, rim_thickness=2.5)
+    held = bearing.of(design)
+    assert bearing.pressure(held, 0.0) > bearing.STATIC_LIMIT > bearing.pressure(held._replace(shape=()), 1.0)
+    mesh = ratings.mesh_of(run_design(design))
+    assert mesh.bearing_torque() == 0.0
+    mesh.bearing = held._replace(shape=())
+    assert mesh.bearing_torque() > 0.0
