@@ -447,9 +447,11 @@ def _fem_checks(result, mesh, outer, settings):
               "tooth": teeth[0], "tooth_root": dict(teeth[0]["root_stress"], height_mm=teeth[0]["height_mm"])}
     if d.body_type != "ring":
         checks["tube"] = fem_checks.tube_check(d, material=material)
+        checks["buckling"] = fem_checks.buckling_check(d, material=material)
     for name, c in checks.items():
         c["formula_over_fem"] = c["formula"] / c["fem"]
-        print(f"FEM check, {name}: CalculiX {c['fem']:.4g}, closed formula {c['formula']:.4g} "
+        unit = FEM_CHECK_UNITS.get(name, "")
+        print(f"FEM check, {name}: CalculiX {c['fem']:.4g}{unit}, closed formula {c['formula']:.4g}{unit} "
               f"({(c['formula_over_fem'] - 1) * 100:+.1f} %)")
     flank = [c["formula"] / c["fem"] for c in teeth[1:]]
     root = [c["root_stress"]["formula"] / c["root_stress"]["fem"] for c in teeth[1:]]
@@ -472,6 +474,9 @@ def _fem_checks(result, mesh, outer, settings):
     return checks
 
 
+#: the unit of each FEM check's figures as printed
+FEM_CHECK_UNITS = {"rim": " mm/N", "tube": " rad/(N mm)", "tooth": " mm/N", "tooth_root": " MPa/N",
+                   "buckling": " N mm (linear buckling; the classical formula, without the rating's knock-down)"}
 #: heights of the tooth's FEM check spread over the loaded pairs' contact heights
 FLANK_HEIGHTS = 5
 
@@ -627,8 +632,8 @@ def parser():
                     help="the torque the drive must carry: the Load verdict fails when the rated torque is below it")
     ld.add_argument("--fem-check", action="store_true",
                     help="check the rim's, the tooth's (at the most loaded pair's contact height) and a cup's or "
-                         "hat's tube compliance against CalculiX models, and rate fatigue with CalculiX's "
-                         "tooth-root stress (Gmsh and CalculiX needed; 10-40 s)")
+                         "hat's tube compliance and its buckling torque against CalculiX models, and rate fatigue "
+                         "with CalculiX's tooth-root stress (Gmsh and CalculiX needed; 10-60 s)")
     ld.set_defaults(func=cmd_load)
     from .core.stress import PARAMS as STRESS_PARAMS
 

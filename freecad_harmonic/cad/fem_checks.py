@@ -26,6 +26,13 @@ core.rims): each model meshed by Gmsh and solved by CalculiX from decks written 
   stress per newton over the loaded tooth's root (below half its height, more than
   ROOT_CLEAR m from the load's node) and where it lies, against
   :func:`..core.tooth_root.root_stress` (the fatigue check's closed form).
+- ``buckling``: a cup's or hat's whole tube of the body length L as a shell of its
+  wall t on the mean radius r_m (8-node quadrilaterals, S8R, a structured grid of
+  BUCKLING_AROUND elements round and square ones along), the diaphragm's end clamped,
+  the toothed end a rigid body turned by a moment about the axis; CalculiX's linear
+  buckling step (*BUCKLE) gives the torque of the first mode, against
+  :func:`..core.load.buckling_torque` without its knock-down (gamma = 1: the classical
+  figure a linear analysis stands for; the rating keeps gamma = 0.67).
 
 Gmsh and CalculiX each run under a time limit (TIMEOUT s) through
 :func:`.programs.run`, killed with their children on timeout or a signal. Their
@@ -85,7 +92,8 @@ def read_msh(path):
 
 
 #: Gmsh element type -> (CalculiX type, node order from Gmsh's)
-CCX_TYPES = {9: ("CPS6", [0, 1, 2, 3, 4, 5]), 11: ("C3D10", [0, 1, 2, 3, 4, 5, 6, 7, 9, 8])}
+CCX_TYPES = {9: ("CPS6", [0, 1, 2, 3, 4, 5]), 11: ("C3D10", [0, 1, 2, 3, 4, 5, 6, 7, 9, 8]),
+             16: ("S8R", [0, 1, 2, 3, 4, 5, 6, 7])}
 
 
 def write_mesh(path, nodes, elements, solid_tag, sets, element_sets=None):
@@ -279,6 +287,63 @@ def tube_check(design, workdir=None, material=STEEL, length=None):
     per_length = u[rot][2] / torque / piece
     return {"fem": per_length * design.length, "formula": load.tube_compliance(design, material),
             "elements": len(elements), "piece_mm": piece}
+
+
+#: the buckling model's shell elements round the tube (a quarter's multiple): 96 give the
+#: first mode within 0.2 % of 192 on the default cup (588.6 / 587.8 N m) and within 0.5 %
+#: on a short, thin one (L 12 mm, t 0.2 mm: 384.3 / 382.7 N m); 64 were 2.3 % off there
+BUCKLING_AROUND = 96
+
+
+def read_buckling(path):
+    """The buckling factors of a CalculiX .dat file, in the order of their modes."""
+    out, inside = [], False
+    with open(path) as f:
+        for line in f:
+            if "B U C K L I N G" in line:
+                inside = True
+                continue
+            parts = line.split()
+            if inside and len(parts) == 2 and parts[0].isdigit():
+                out.append(float(parts[1]))
+    return out
+
+
+def buckling_check(design, workdir=None, material=STEEL):
+    """{"fem", "formula", "rated"} (N mm): the tube's torsional buckling torque by
+    CalculiX (module docstring), the classical formula (gamma = 1) and the rating's
+    (gamma = 0.67)."""
+    e, nu = material
+    if design.body_type == "ring":
+        raise DesignError("body_type", "ring: no tube to buckle (a cup or hat has one)")
+    r, t, length = design.r_m, design.wall, design.length
+    quarter = BUCKLING_AROUND // 4
+    layers = max(4, int(math.ceil(length / (2 * math.pi * r / BUCKLING_AROUND))))
+    geo = (f"r = {_num(r)}; L = {_num(length)};\n"
+           "Point(1) = {0,0,0}; Point(2) = {r,0,0}; Point(3) = {0,r,0}; Point(4) = {-r,0,0}; Point(5) = {0,-r,0};\n"
+           "Circle(1) = {2,1,3}; Circle(2) = {3,1,4}; Circle(3) = {4,1,5}; Circle(4) = {5,1,2};\n"
+           f"Transfinite Curve{{1,2,3,4}} = {quarter + 1};\n"
+           f"out[] = Extrude {{0,0,L}} {{ Curve{{1,2,3,4}}; Layers{{{layers}}}; Recombine; }};\n"
+           "Physical Curve(1) = {1,2,3,4}; Physical Curve(2) = {out[0], out[4], out[8], out[12]};\n"
+           "Physical Surface(3) = {out[1], out[5], out[9], out[13]};\nMesh.SecondOrderIncomplete = 1;")
+    with _folder(workdir) as wd:
+        nodes, elements = _mesh(wd, geo)
+        ref, rot = max(nodes) + 1, max(nodes) + 2
+        nodes = dict(nodes)
+        nodes[ref] = nodes[rot] = (0.0, 0.0, length)
+        count = write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3,
+                           {"HELD": nodes_on(elements, 1), "TEETH": nodes_on(elements, 2)})
+        torque = 1000.0  # N mm: the factors scale it
+        deck = ("*INCLUDE, INPUT=mesh.inp\n" + _material(e, nu)
+                + f"*SHELL SECTION, ELSET=SOLID, MATERIAL=STEEL\n{_num(t)}\n"
+                f"*RIGID BODY, NSET=TEETH, REF NODE={ref}, ROT NODE={rot}\n"
+                f"*BOUNDARY\nHELD, 1, 6\n{ref}, 1, 3\n{rot}, 1, 2\n*STEP\n*BUCKLE\n2, 1e-6\n*CLOAD\n"
+                f"{rot}, 3, {_num(torque)}\n*END STEP\n")
+        factors = read_buckling(_run_ccx(wd, deck))
+    if not factors:
+        raise DesignError("fem", "CalculiX's buckling step gave no buckling factor")
+    return {"fem": factors[0] * torque, "formula": load.buckling_torque(design, material, knock_down=1.0),
+            "rated": load.buckling_torque(design, material), "elements": count}
 
 
 #: the tooth model's teeth each side of the loaded one: at least TOOTH_SIDES, and enough

@@ -701,14 +701,16 @@ def transmission_error(design, outline, curves, torque, count=61, sections=None,
 GAMMA_TORSION = 0.67
 
 
-def buckling_torque(design, material=STEEL):
+def buckling_torque(design, material=STEEL, knock_down=GAMMA_TORSION):
     """Torsional buckling torque (N mm) of a cup's or hat's tube (None for a ring):
     tau_cr = 0.747 gamma^(3/4) E / (1 - nu^2)^(5/8) (t / r)^(5/4) (r / L)^(1/2)
-    (moderately long cylinder, Batdorf; NASA SP-8007, 1968, gamma = 0.67),
-    T_cr = 2 pi r^2 t tau_cr, r = r_m, t the wall, L the body length."""
+    (moderately long cylinder, Batdorf; NASA SP-8007, 1968, gamma = ``knock_down``,
+    0.67: the test scatter of real tubes below the classical figure, gamma = 1, which
+    a linear buckling analysis gives), T_cr = 2 pi r^2 t tau_cr, r = r_m, t the wall,
+    L the body length."""
     if design.body_type == "ring":
         return None
     e, nu = material
     r, t, length = design.r_m, design.wall, design.length
-    tau = 0.747 * GAMMA_TORSION ** 0.75 * e / (1 - nu ** 2) ** 0.625 * (t / r) ** 1.25 * (r / length) ** 0.5
+    tau = 0.747 * knock_down ** 0.75 * e / (1 - nu ** 2) ** 0.625 * (t / r) ** 1.25 * (r / length) ** 0.5
     return 2 * np.pi * r ** 2 * t * tau

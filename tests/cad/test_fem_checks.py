@@ -12,7 +12,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from freecad_harmonic.core import Design, run_design
+from freecad_harmonic.core import Design, load, run_design
 from freecad_harmonic.core.errors import DesignError
 from freecad_harmonic.cad import fem_checks
 
@@ -132,12 +132,13 @@ def test_the_load_command_runs_the_checks(tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     report = json.loads((out / "report.json").read_text())
     checks = report["fem_checks"]
-    assert set(checks) == {"rim", "tube", "tooth", "tooth_root", "tooth_flank", "fatigue"}
+    assert set(checks) == {"rim", "tube", "tooth", "tooth_root", "tooth_flank", "fatigue", "buckling"}
     # the rating takes the FEM asked for on a built-in tooth as well
     assert report["rating"]["root_stress_from"].startswith("CalculiX")
     assert report["rating"]["limits_Nm"]["fatigue"] == pytest.approx(checks["fatigue"]["fem_Nm"], rel=1e-9)
-    for name in ("rim", "tube", "tooth"):
+    for name in ("rim", "tube", "tooth", "buckling"):
         assert checks[name]["formula"] / checks[name]["fem"] == pytest.approx(1.0, abs=0.10), name
+    assert checks["buckling"]["rated"] == pytest.approx(report["buckling_torque_Nm"] * 1e3, rel=1e-9)
     # the root stress's closed form (core.tooth_root) within the bound its CalculiX test
     # holds it to, at the contact and over the flank, and the fatigue limit with it
     root = checks["tooth_root"]
@@ -168,6 +169,23 @@ def test_a_custom_tooths_fatigue_limit_comes_from_calculix(tmp_path):
     rating = report["rating"]
     assert "fatigue" not in rating["unchecked"] and rating["root_stress_from"].startswith("CalculiX")
     assert rating["limits_Nm"]["fatigue"] == pytest.approx(report["fem_checks"]["fatigue"]["fem_Nm"], rel=1e-9)
+
+
+@pytest.mark.once_on("0.20")
+def test_the_buckling_formula_against_calculix_and_its_short_tube_limit():
+    """The tube's linear buckling torque by CalculiX's shell model against the classical
+    thin-tube formula (Batdorf's moderately long cylinder, gamma = 1): within 2 % on the
+    default cup and on a longer, thinner one (Z = L^2 / (r t) sqrt(1 - nu^2) of 160 and 360),
+    and below CalculiX on a short one (Z 35), where the clamped ends stiffen the tube and
+    the formula, stated for moderately long tubes, is the safe side (docs/load.md)."""
+    for kw in ({}, {"body_length": 40.0, "wall_thickness": 0.22}):
+        c = fem_checks.buckling_check(Design(body_type="cup", **kw))
+        assert c["formula"] / c["fem"] == pytest.approx(1.0, abs=0.02), kw
+        assert c["rated"] == pytest.approx(c["formula"] * load.GAMMA_TORSION ** 0.75, rel=1e-12)
+    short = fem_checks.buckling_check(Design(body_type="cup", body_length=12.0, wall_thickness=0.2))
+    assert 0.8 < short["formula"] / short["fem"] < 0.95
+    with pytest.raises(DesignError, match="body_type"):
+        fem_checks.buckling_check(Design())
 
 
 def test_fem_results_are_cached_per_model(default, monkeypatch, tmp_path):
