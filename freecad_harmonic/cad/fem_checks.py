@@ -253,6 +253,15 @@ def rim_check(design, r_root, outer_diameter=0.0, workdir=None, material=STEEL):
             "elements": len(elements)}
 
 
+def _with_turning_end(nodes, z):
+    """(nodes, ref, rot): the mesh's nodes with the reference and rotation nodes of a
+    rigid body (CalculiX *RIGID BODY) on the axis at height z (mm), numbered after them."""
+    ref, rot = max(nodes) + 1, max(nodes) + 2
+    nodes = dict(nodes)
+    nodes[ref] = nodes[rot] = (0.0, 0.0, float(z))
+    return nodes, ref, rot
+
+
 def tube_check(design, workdir=None, material=STEEL, length=None):
     """{"fem", "formula"} (rad / (N mm)) of the tube's torsion, for the body length."""
     e, nu = material
@@ -271,10 +280,7 @@ def tube_check(design, workdir=None, material=STEEL, length=None):
            "Physical Surface(1) = {bottom()}; Physical Surface(2) = {top()}; Physical Volume(3) = {3};")
     with _folder(workdir) as wd:
         nodes, elements = _mesh(wd, geo)
-        ref, rot = max(nodes) + 1, max(nodes) + 2
-        nodes = dict(nodes)
-        nodes[ref] = (0.0, 0.0, piece)
-        nodes[rot] = (0.0, 0.0, piece)
+        nodes, ref, rot = _with_turning_end(nodes, piece)
         write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3,
                    {"BOTTOM": nodes_on(elements, 1), "TOP": nodes_on(elements, 2), "ROT": [rot]})
         torque = 1000.0  # N mm
@@ -328,9 +334,7 @@ def buckling_check(design, workdir=None, material=STEEL):
            "Physical Surface(3) = {out[1], out[5], out[9], out[13]};\nMesh.SecondOrderIncomplete = 1;")
     with _folder(workdir) as wd:
         nodes, elements = _mesh(wd, geo)
-        ref, rot = max(nodes) + 1, max(nodes) + 2
-        nodes = dict(nodes)
-        nodes[ref] = nodes[rot] = (0.0, 0.0, length)
+        nodes, ref, rot = _with_turning_end(nodes, length)
         count = write_mesh(os.path.join(wd, "mesh.inp"), nodes, elements, 3,
                            {"HELD": nodes_on(elements, 1), "TEETH": nodes_on(elements, 2)})
         torque = 1000.0  # N mm: the factors scale it
