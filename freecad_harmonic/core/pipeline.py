@@ -11,8 +11,11 @@ What the engine cannot vouch for it refuses with one :class:`DesignError`: a des
 that does not mesh (no meshing depth, no contact on a flank), or final curves that
 the check finds penetrated or out of their band.
 """
+import concurrent.futures
 import dataclasses
+import functools
 import math
+import os
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -175,9 +178,14 @@ def run_design(design, progress=None):
     if design.sections == 1 and design.generating_section <= 0:
         result = _run_section(design, progress)
         _check_given(result)
-        result.figures["workshop"] = _workshop(result)
-        if design.omega_band and design.body_type == "ring":
-            result.figures["band"] = _band(result)
+        ends = _band_ends(result) if design.omega_band and design.body_type == "ring" else None
+        curves = coning.working_curves(result)  # one KD-tree for all three sweeps
+        jobs = [lambda: _workshop(result, curves)] + [functools.partial(_band_end, result, curves, *end)
+                                                      for end in ends or ()]
+        done = _side_by_side(jobs)
+        result.figures["workshop"] = done[0]
+        if ends is not None:
+            result.figures["band"] = _band_figures(design, done[1:])
         if design.drive == "pancake":
             result.dynamic = _dynamic_spline(design)
             verdict = result.dynamic.verdict()
@@ -230,10 +238,11 @@ def _check_given(result):
                       f"{len(result.outline)} points did not", "interference")
 
 
-def _workshop(result):
+def _workshop(result, curves=None):
     """The workshop figures (:mod:`.workshop`) of an engine result, with the pins
-    dimensions (:mod:`.pins`; None where no pin touches both flanks of a space)."""
-    out = workshop.figures(result.design, result.outline, coning.working_curves(result))
+    dimensions (:mod:`.pins`; None where no pin touches both flanks of a space);
+    ``curves``: its working curves (:func:`.coning.working_curves`), when made already."""
+    out = workshop.figures(result.design, result.outline, curves or coning.working_curves(result))
     try:
         out["pins"] = pins.figures(result)
     except (ValueError, IndexError):  # no sign change for brentq, or no flank across the contact radius
@@ -258,31 +267,68 @@ def _dynamic_spline(design):
 BAND_FIGURES = ("teeth_in_contact", "meshing_depth", "min_clearance", "tip_clearance_minor")
 
 
-def _band(result):
-    """The omega* band against the circular spline as built: the flexspline deformed
-    at omega* (1 -+ omega_band) (the wave generator's tolerance) meshing with the
-    nominal's final curves, each end's BAND_FIGURES by the exact sweep of
-    :func:`.coning.against` (min_clearance < 0: the teeth come that far into the
-    circular spline; meshing_depth: the end's tip at the major axis minus the built tip
-    circle; tip_clearance_minor: the built tip circle minus the end's tip at the minor
-    axis; teeth_in_contact: pairs within the fit tolerance of the built flanks), or its
-    refusal (no wave generator of that omega*), and the worst of each over the ends."""
+#: at most this many of the figures after the nominal section (the workshop sweep, the
+#: omega* band's two ends) run side by side in threads: the KD-tree queries and the
+#: larger numpy steps of their sweeps release the GIL (docs/BENCHMARKS.md, session 23)
+SIDE_BY_SIDE = 3
+
+
+def _side_by_side(jobs):
+    """The results of the callables ``jobs``, in order: on up to SIDE_BY_SIDE threads
+    (no more than the machine's cores), else one after another; the first exception
+    raised is raised here."""
+    workers = min(SIDE_BY_SIDE, len(jobs), os.cpu_count() or 1)
+    if workers < 2:
+        return [job() for job in jobs]
+    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
+        futures = [pool.submit(job) for job in jobs]
+        return [f.result() for f in futures]
+
+
+def _band_ends(result):
+    """[(omega*, the design at it or None, the refusal or None)] of the omega* band's two
+    ends, omega* (1 -+ omega_band); made here, in the calling thread, because the design's
+    range warnings are silenced with the process-wide warning filters.
+
+    The omega* band is checked against the circular spline as built: the flexspline
+    deformed at each end (the wave generator's tolerance) meshing with the nominal's
+    final curves, each end's BAND_FIGURES by the exact sweep of :func:`.coning.against`
+    (:func:`_band_end`; min_clearance < 0: the teeth come that far into the circular
+    spline; meshing_depth: the end's tip at the major axis minus the built tip circle;
+    tip_clearance_minor: the built tip circle minus the end's tip at the minor axis;
+    teeth_in_contact: pairs within the fit tolerance of the built flanks), or its
+    refusal (no wave generator of that omega*), and the worst of each over the ends
+    (:func:`_band_figures`)."""
     design = result.design
-    curves = coning.working_curves(result)
-    ends = []
+    out = []
     for factor in (1 - design.omega_band, 1 + design.omega_band):
         omega = design.omega_star * factor
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                end = design.replace(omega_star=omega)
+                out.append((omega, design.replace(omega_star=omega), None))
+        except DesignError as exc:
+            out.append((omega, None, str(exc)))
+    return out
+
+
+def _band_end(result, curves, omega, end, refused):
+    """One end of the band (:func:`_band_ends`): its row of BAND_FIGURES against the
+    working ``curves`` of ``result``, or its refusal."""
+    if end is not None:
+        try:
             row = coning.against(result, end, result.outline, curves)
             row["tip_clearance_minor"] = result.space.r_tip - minor_axis_tip(result.outline, wave_generator(end))
-            ends.append({"omega_star": omega, **{k: row[k] for k in BAND_FIGURES},
-                         "min_clearance_phi_deg": row["min_clearance_phi_deg"], "refused": None})
+            return {"omega_star": omega, **{k: row[k] for k in BAND_FIGURES},
+                    "min_clearance_phi_deg": row["min_clearance_phi_deg"], "refused": None}
         except DesignError as exc:
-            ends.append({"omega_star": omega, **{k: None for k in BAND_FIGURES}, "min_clearance_phi_deg": None,
-                         "refused": str(exc)})
+            refused = str(exc)
+    return {"omega_star": omega, **{k: None for k in BAND_FIGURES}, "min_clearance_phi_deg": None,
+            "refused": refused}
+
+
+def _band_figures(design, ends):
+    """figures["band"] from the ends' rows: the worst of each figure over the ends."""
     worst = {k: min((e[k] for e in ends if e[k] is not None), default=None) for k in BAND_FIGURES}
     return {"band": design.omega_band, "ends": ends, "worst": worst,
             "refused": next((e["refused"] for e in ends if e["refused"]), None)}

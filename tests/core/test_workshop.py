@@ -108,3 +108,19 @@ def test_a_penetration_within_the_tolerance_is_its_own_finding(default):
     assert verdict.assess(default.design, f).overall == verdict.WARNINGS
     f["min_clearance"] = -1.5 * tol
     assert verdict.assess(default.design, f).overall == verdict.FAILS
+
+
+def test_the_figures_after_the_section_are_the_same_side_by_side(monkeypatch):
+    """The workshop figures and the omega* band's ends, run in threads beside each other,
+    are those of one after another, bitwise."""
+    import json
+
+    from freecad_harmonic.core import pipeline
+
+    for design in (Design(), Design(omega_band=0.2, tooth={"form": "involute"})):
+        runs = []
+        for workers in (1, 3):
+            monkeypatch.setattr(pipeline, "SIDE_BY_SIDE", workers)
+            f = run_design(design).figures
+            runs.append(json.dumps({k: f[k] for k in ("workshop", "band")}, sort_keys=True, default=str))
+        assert runs[0] == runs[1]
