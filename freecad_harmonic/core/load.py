@@ -43,7 +43,7 @@ import numpy as np
 from scipy.integrate import cumulative_trapezoid
 from scipy.special import j0
 
-from . import rims
+from . import parallel, rims
 from .clearance import SLACK, flank_sampled, place_each, placed
 from .envelope import golden_max
 from .errors import DesignError
@@ -654,11 +654,14 @@ def meshes_over(design, outline, curves, progress, flank="right", sections=None,
     """:func:`mesh_pairs` at each of the wave-generator progresses ``progress`` (P,), as
     a list of (pairs, compliance): each section's teeth at every progress found in one
     search (:func:`pairs_at` over all of them: its pruning is tighter the closer the
-    teeth lie in phi), then split per progress."""
+    teeth lie in phi), then split per progress. More than TOGETHER progresses go in
+    groups of TOGETHER, the groups side by side (:func:`.parallel.side_by_side`)."""
     if len(progress) > TOGETHER:
-        return [m for lo in range(0, len(progress), TOGETHER)
-                for m in meshes_over(design, outline, curves, progress[lo:lo + TOGETHER], flank, sections, material,
-                                     outer_diameter, reach)]
+        groups = [progress[lo:lo + TOGETHER] for lo in range(0, len(progress), TOGETHER)]
+        return [m for found in parallel.side_by_side(
+                    functools.partial(meshes_over, design, outline, curves, g, flank, sections, material,
+                                      outer_diameter, reach) for g in groups)
+                for m in found]
     z, count = design.z_flex, len(progress)
     blocks = []  # per section: (pairs, compliance) of every progress, P blocks of Z_F
     for index, (d, o, b) in enumerate([(design, outline, design.face_width)] if not sections

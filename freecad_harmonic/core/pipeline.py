@@ -11,18 +11,16 @@ What the engine cannot vouch for it refuses with one :class:`DesignError`: a des
 that does not mesh (no meshing depth, no contact on a flank), or final curves that
 the check finds penetrated or out of their band.
 """
-import concurrent.futures
 import dataclasses
 import functools
 import math
-import os
 import time
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import clearance, coning, envelope, fitting, pancake, pins, profile, verify, workshop
+from . import clearance, coning, envelope, fitting, pancake, parallel, pins, profile, verify, workshop
 from . import verdict as verdicts
 from .envelope import Boundary
 from .design import SIMPLIFY
@@ -182,7 +180,7 @@ def run_design(design, progress=None):
         curves = coning.working_curves(result)  # one KD-tree for all three sweeps
         jobs = [lambda: _workshop(result, curves)] + [functools.partial(_band_end, result, curves, *end)
                                                       for end in ends or ()]
-        done = _side_by_side(jobs)
+        done = parallel.side_by_side(jobs, SIDE_BY_SIDE)
         result.figures["workshop"] = done[0]
         if ends is not None:
             result.figures["band"] = _band_figures(design, done[1:])
@@ -268,21 +266,8 @@ BAND_FIGURES = ("teeth_in_contact", "meshing_depth", "min_clearance", "tip_clear
 
 
 #: at most this many of the figures after the nominal section (the workshop sweep, the
-#: omega* band's two ends) run side by side in threads: the KD-tree queries and the
-#: larger numpy steps of their sweeps release the GIL (docs/BENCHMARKS.md, session 23)
+#: omega* band's two ends) run side by side (:func:`.parallel.side_by_side`)
 SIDE_BY_SIDE = 3
-
-
-def _side_by_side(jobs):
-    """The results of the callables ``jobs``, in order: on up to SIDE_BY_SIDE threads
-    (no more than the machine's cores), else one after another; the first exception
-    raised is raised here."""
-    workers = min(SIDE_BY_SIDE, len(jobs), os.cpu_count() or 1)
-    if workers < 2:
-        return [job() for job in jobs]
-    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-        futures = [pool.submit(job) for job in jobs]
-        return [f.result() for f in futures]
 
 
 def _band_ends(result):

@@ -188,8 +188,9 @@ def test_the_root_slide_grows_as_the_log_of_a_deep_layer():
 def test_the_transmission_error_searches_the_positions_together_as_one_by_one(default_curve, monkeypatch,
                                                                               torque, split):
     """transmission_error finds the pairs of several progresses in one search
-    (meshes_over, in chunks of TOGETHER): the twist at each is the one torque_curve
-    gives there alone, both flanks, one section or two."""
+    (meshes_over, in chunks of TOGETHER, side by side in threads): the twist at each is
+    the one torque_curve gives there alone, both flanks, one section or two; the chunks
+    one after another give it bitwise."""
     r, _ = default_curve
     d = r.design
     curves = coning.working_curves(r)
@@ -198,6 +199,9 @@ def test_the_transmission_error_searches_the_positions_together_as_one_by_one(de
     progress, twist = load.transmission_error(d, r.outline, curves, torque, count=7, sections=sections)
     alone = [load.torque_curve(d, r.outline, curves, [torque], s, sections)[0].twist for s in progress]
     assert np.allclose(twist, alone, rtol=1e-12, atol=0)
+    from freecad_harmonic.core import parallel
+    monkeypatch.setattr(parallel, "workers", lambda count, most=None: 1)
+    assert np.array_equal(load.transmission_error(d, r.outline, curves, torque, count=7, sections=sections)[1], twist)
 
 
 def test_a_section_split_in_two_equal_halves_changes_nothing(default_curve):
