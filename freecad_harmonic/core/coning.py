@@ -53,11 +53,12 @@ along its normals (flanks, tip and root lands alike) by delta(z), by one of two 
 The generating section is then the one whose largest delta_i is smallest; the
 per-section delta_i are in the rows ("relief", mm).
 """
+import functools
 import warnings
 
 import numpy as np
 
-from . import clearance, verify, workshop
+from . import clearance, parallel, verify, workshop
 from .errors import DesignWarning, Refusal
 from .kinematics import wave_generator
 from .load import Section
@@ -288,46 +289,50 @@ def _shape(result, designs, z, g, curves, limit, floor=None):
     profile shift and thickness change (either sign) that give it the most tooth pairs
     in contact (weaker flank; then the most within two fit bands) while it touches the
     curves without penetrating and keeps its root above ``floor`` (:func:`_floor`);
-    ties go to the smallest shift."""
-    rows = []
+    ties go to the smallest shift. The sections' searches need nothing from each other
+    and run side by side (:func:`.parallel.side_by_side`)."""
+    return parallel.side_by_side(functools.partial(_shaped, result, designs, z, g, curves, limit, floor, i)
+                                 for i in range(len(designs)))
+
+
+def _shaped(result, designs, z, g, curves, limit, floor, i):
+    """The row of section i of :func:`_shape`."""
     target = TOUCH * limit
-    for i, (zi, d) in enumerate(zip(z, designs)):
-        if i == g or d.w0 == designs[g].w0:  # the generating section, or a ring's: as it is
-            rows.append(_row(result, d, zi, i, g, 0.0, 0.0, curves))
-            continue
-        outline = d.outline()
-        scale = abs(d.w0 - designs[g].w0) or 0.1 * d.module
-        tried = {}
+    zi, d = z[i], designs[i]
+    if i == g or d.w0 == designs[g].w0:  # the generating section, or a ring's: as it is
+        return _row(result, d, zi, i, g, 0.0, 0.0, curves)
+    outline = d.outline()
+    scale = abs(d.w0 - designs[g].w0) or 0.1 * d.module
+    tried = {}
 
-        def attempt(f, start):
-            shift = float(f * scale)
-            thickness = _touching(d, outline, shift, curves, target, start)
-            new = modified(outline, shift, thickness)
-            if not _simple(outline, new) or (floor is not None and _root(new, d.r_m) < floor):
-                return None
-            tried[f] = (_score(d, outline, shift, thickness, curves), shift, thickness)
-            return thickness
+    def attempt(f, start):
+        shift = float(f * scale)
+        thickness = _touching(d, outline, shift, curves, target, start)
+        new = modified(outline, shift, thickness)
+        if not _simple(outline, new) or (floor is not None and _root(new, d.r_m) < floor):
+            return None
+        tried[f] = (_score(d, outline, shift, thickness, curves), shift, thickness)
+        return thickness
 
-        start = 0.0
-        for f in SHIFTS:
-            start = attempt(f, start) or 0.0
-        if not tried:
-            raise Refusal("relief", f"section {i}: no profile shift and thickness change keep its tooth a simple "
-                          "curve with its fillets and its root above the tube while it touches the circular "
-                          "spline", "interference")
-        best = max(tried, key=lambda f: (tried[f][0], -abs(f)))
-        step = SHIFTS[1] - SHIFTS[0]
-        for f in best + REFINE_SHIFTS * step / 0.2 * 0.5:
-            if f not in tried:
-                attempt(float(f), tried[best][2])
-        best = max(tried, key=lambda f: (tried[f][0], -abs(f)))
-        _, shift, thickness = tried[best]
-        thickness = _touching(d, outline, shift, curves, target, thickness, d.steps)
-        row = _row(result, d, zi, i, g, shift, thickness, curves)
-        if row["min_clearance"] < target:  # the refined sweep found less room: take it off the thickness
-            row = _row(result, d, zi, i, g, shift, thickness + row["min_clearance"] - target, curves)
-        rows.append(row)
-    return rows
+    start = 0.0
+    for f in SHIFTS:
+        start = attempt(f, start) or 0.0
+    if not tried:
+        raise Refusal("relief", f"section {i}: no profile shift and thickness change keep its tooth a simple "
+                      "curve with its fillets and its root above the tube while it touches the circular "
+                      "spline", "interference")
+    best = max(tried, key=lambda f: (tried[f][0], -abs(f)))
+    step = SHIFTS[1] - SHIFTS[0]
+    for f in best + REFINE_SHIFTS * step / 0.2 * 0.5:
+        if f not in tried:
+            attempt(float(f), tried[best][2])
+    best = max(tried, key=lambda f: (tried[f][0], -abs(f)))
+    _, shift, thickness = tried[best]
+    thickness = _touching(d, outline, shift, curves, target, thickness, d.steps)
+    row = _row(result, d, zi, i, g, shift, thickness, curves)
+    if row["min_clearance"] < target:  # the refined sweep found less room: take it off the thickness
+        row = _row(result, d, zi, i, g, shift, thickness + row["min_clearance"] - target, curves)
+    return row
 
 
 #: the share of the step from the tooth roots down to a cup's or hat's tube that a

@@ -196,3 +196,16 @@ def test_the_default_cup_carries_load_along_its_whole_face_width(tmp_path):
     assert max(deepest for _, deepest in found) <= PENETRATION * design.module
     assert min(pairs) >= 0.5 * max(pairs), pairs
     assert min(pairs) > 0.1 * design.z_flex, pairs  # and not by having little contact everywhere
+
+
+def test_the_sections_searched_side_by_side_are_those_one_after_another(cup, monkeypatch):
+    """The profile law's sections searched in threads (core.parallel) give the rows of
+    the search one section after another, bitwise."""
+    import json
+
+    from freecad_harmonic.core import parallel
+
+    monkeypatch.setattr(parallel, "workers", lambda count, most=None: 1)
+    alone = run_design(cup.design)
+    assert json.dumps(alone.figures["sections"], sort_keys=True, default=str) == \
+        json.dumps(cup.figures["sections"], sort_keys=True, default=str)
