@@ -2,8 +2,8 @@
 
 On the project's A3 sheet (resources/templates, title block filled), each page holds:
 - the axial view of the part's toothed end (one face) with its outer diameter
-  dimensioned, its hidden lines removed as each FreeCAD is fastest at (FRONT_COARSE):
-  polygonal on 0.20, exact on 1.0;
+  dimensioned, its hidden lines removed as each FreeCAD is fastest at
+  (:func:`front_coarse`): polygonal on 0.20 and in 1.0's GUI, exact in 1.0 headless;
 - a detail of the toothed profile around the tooth on +Y, with exact HLR, at a scale
   that shows three pitches;
 - the gear data table, a spreadsheet whose cells are expressions of the drive's
@@ -50,13 +50,18 @@ TABLE_TEXT = 9.0
 CAPTION_TEXT = 5.0
 #: pitches across the detail view's circle
 DETAIL_PITCHES = 3.0
-#: the front views' hidden-line removal: polygonal (CoarseView) on FreeCAD 0.20, exact
-#: on 1.0. Measured on the default drive with its flexspline (docs/BENCHMARKS.md, session
-#: 23): make_drawings / reopening the saved file took 10.1 / 3.4 s polygonal against 22.0
-#: / 15.9 s exact on 0.20, and 34.2 / 26.7 s polygonal against 10.3 / 0.7 s exact on 1.0,
-#: whose views turn each of the 4,309 and 6,800 polygon segments into an edge of their
-#: own and draw them again on every restore (exact: the outlines' 203 and 400 curves)
-FRONT_COARSE = int(App.Version()[0]) < 1
+def front_coarse():
+    """Whether the front views remove hidden lines polygonally (CoarseView): on FreeCAD
+    0.20, and in 1.0's GUI; exact in 1.0 without the GUI. Measured on the default drive
+    with its flexspline (docs/BENCHMARKS.md, session 23): make_drawings / reopening the
+    saved file took 10.1 / 3.4 s polygonal against 22.0 / 15.9 s exact on 0.20, and 34.2
+    / 26.7 s polygonal against 10.3 / 0.7 s exact on 1.0 headless, whose views turn each
+    of the 4,309 and 6,800 polygon segments into an edge of their own and draw them again
+    on every restore (exact: the outlines' 203 and 400 curves). In 1.0's GUI, exact front
+    views beside the exact details made TechDraw's view providers raise "basic_string:
+    construction from null" into Qt once in four sessions (FreeCAD issue 10130's
+    message), so the GUI keeps the polygonal ones."""
+    return int(App.Version()[0]) < 1 or bool(getattr(App, "GuiUp", False))
 
 
 def nice_scale(size, space):
@@ -289,7 +294,7 @@ def make_page(drive, part):
             f"gear data in the table")
     page.Template = _template(doc, f"{key}Template", f"{part.capitalize()}, Z = {teeth}, m = {d.module:g} mm",
                               f"{drive.Label}-{'CS' if part == 'circular spline' else 'FS'}-{teeth}", scale, note)
-    front = _view(doc, page, f"{key}Front", outline, App.Vector(0, 0, 1), scale, FRONT_BOX[:2], coarse=FRONT_COARSE)
+    front = _view(doc, page, f"{key}Front", outline, App.Vector(0, 0, 1), scale, FRONT_BOX[:2], coarse=front_coarse())
     front.recompute()
     TechDraw.makeExtentDim(front, [], 0)  # the outer (or tip) diameter, across the whole view
     _, radius = detail_anchor(d, part)

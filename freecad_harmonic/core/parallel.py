@@ -2,12 +2,18 @@
 
 The engine's heavy steps are numpy on large arrays and scipy's KD-tree queries, which
 release the GIL: pieces that need nothing from each other (the sweeps after the nominal
-section, the transmission error's groups of wave-generator positions) run faster in
-threads on a machine with cores to spare, with the same results bitwise (each piece is
-computed as it would be alone). Measured in docs/BENCHMARKS.md (session 23).
+section, the coned sections' profile search, the transmission error's groups of
+wave-generator positions) run faster in threads on a machine with cores to spare, with
+the same results bitwise (each piece is computed as it would be alone). Measured in
+docs/BENCHMARKS.md (session 23).
+
+The threads are daemons and the caller waits on them only while nothing goes wrong:
+an interrupt (Ctrl-C, SIGTERM's handler) or an error in the calling thread leaves at
+once, the threads start no further piece, and the process's exit does not wait for the
+piece they are in (a pool's workers would be joined at exit).
 """
-import concurrent.futures
 import os
+import threading
 
 
 def workers(count, most=None):
@@ -21,12 +27,38 @@ def workers(count, most=None):
 
 def side_by_side(jobs, most=None):
     """The results of the callables ``jobs``, in their order, computed on
-    :func:`workers` threads (one after another when that is 1); the first exception
-    raised is raised here, after the pieces already running have ended."""
+    :func:`workers` threads (one after another in this thread when that is 1); the
+    exception of the first piece, in their order, that raised one is raised here once
+    every piece has ended."""
     jobs = list(jobs)
     n = workers(len(jobs), most)
     if n < 2:
         return [job() for job in jobs]
-    with concurrent.futures.ThreadPoolExecutor(n) as pool:
-        futures = [pool.submit(job) for job in jobs]
-        return [f.result() for f in futures]
+    results, errors = [None] * len(jobs), [None] * len(jobs)
+    queue = iter(range(len(jobs)))
+    lock = threading.Lock()
+    stop = threading.Event()
+
+    def work():
+        while not stop.is_set():
+            with lock:
+                i = next(queue, None)
+            if i is None:
+                return
+            try:
+                results[i] = jobs[i]()
+            except BaseException as exc:  # handed to the caller, in the pieces' order
+                errors[i] = exc
+
+    threads = [threading.Thread(target=work, daemon=True, name=f"freecad-harmonic-{k}") for k in range(n)]
+    try:
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    finally:
+        stop.set()  # on an interrupt here: no piece after the running ones
+    for exc in errors:
+        if exc is not None:
+            raise exc
+    return results
