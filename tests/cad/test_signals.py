@@ -49,10 +49,11 @@ def test_a_signal_during_build_ends_it_and_keeps_the_previous_results(tmp_path, 
     sent = time.monotonic()
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err
-    # a build left to run would take the longer --flexspline build's rest; ended by the
-    # signal, it takes the process's exit (1 s quiet; up to a quarter of a build when
-    # the machine is busy: 2.02 s once beside the chroot's tests)
-    assert time.monotonic() - sent < max(2.0, build / 4)
+    # a build left to run would take the longer --flexspline build's rest (some 17 s);
+    # ended by the signal, it takes the OCC call the signal lands in (FreeCAD's calls are
+    # not interruptible: 0.09 to 1.94 s measured on the quiet machine, 2.09 s beside the
+    # chroot's tests) and the process's exit
+    assert time.monotonic() - sent < max(3.0, build / 3)
     assert err.strip().splitlines()[-1].endswith("nothing was written") and "Traceback" not in err
     assert digest(out) == before
 
