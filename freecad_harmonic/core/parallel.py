@@ -15,13 +15,39 @@ piece they are in (a pool's workers would be joined at exit).
 import os
 import threading
 
+#: the most threads any piece of work takes in this process (None: the spare cores);
+#: a study's pool workers are one design a core already and set it to 1 (:func:`single`)
+MOST = None
+
+
+def single():
+    """From now on this process runs its pieces one after another (a pool worker)."""
+    global MOST
+    MOST = 1
+
+
+def spare_cores():
+    """The cores this process may use that other work is not using: its cores less the
+    load average of the last minute, at least one (the cores are busy when two test
+    runs, or a study's workers, already fill them; threads then only contend)."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        cores = os.cpu_count() or 1
+    try:
+        busy = os.getloadavg()[0]
+    except (AttributeError, OSError):
+        busy = 0.0
+    return max(1, min(cores, int(cores - busy + 1)))  # this process's own share counts as spare
+
 
 def workers(count, most=None):
-    """Threads for ``count`` pieces: no more than the pieces, the machine's cores and
-    ``most`` (None: no limit of its own)."""
-    limit = os.cpu_count() or 1
-    if most is not None:
-        limit = min(limit, most)
+    """Threads for ``count`` pieces: no more than the pieces, the spare cores
+    (:func:`spare_cores`), MOST and ``most`` (None: no limit of its own)."""
+    limit = spare_cores()
+    for cap in (MOST, most):
+        if cap is not None:
+            limit = min(limit, cap)
     return max(1, min(count, limit))
 
 

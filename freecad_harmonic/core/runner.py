@@ -14,6 +14,7 @@ import sys
 import time
 from contextlib import contextmanager, nullcontext
 
+from . import parallel
 from .errors import Cancelled, DesignError  # noqa: F401  (Cancelled: callers import it from here too)
 
 
@@ -56,7 +57,9 @@ def _no_main_file():
 
 def die_with_parent():
     """A pool worker's start (Linux): the kernel sends it SIGTERM when the process that
-    started it dies, even by SIGKILL, so that no worker outlives a killed study."""
+    started it dies, even by SIGKILL, so that no worker outlives a killed study; and its
+    engine runs one thread (:func:`.parallel.single`: the pool is a worker a core)."""
+    parallel.single()
     try:
         import ctypes
         import signal as signals

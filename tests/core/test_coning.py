@@ -205,7 +205,9 @@ def test_the_sections_searched_side_by_side_are_those_one_after_another(cup, mon
 
     from freecad_harmonic.core import parallel
 
+    monkeypatch.setattr(parallel, "spare_cores", lambda: 2)  # threads whatever the machine's load
+    threads = run_design(cup.design)
     monkeypatch.setattr(parallel, "workers", lambda count, most=None: 1)
     alone = run_design(cup.design)
     assert json.dumps(alone.figures["sections"], sort_keys=True, default=str) == \
-        json.dumps(cup.figures["sections"], sort_keys=True, default=str)
+        json.dumps(threads.figures["sections"], sort_keys=True, default=str)

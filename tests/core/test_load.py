@@ -195,11 +195,12 @@ def test_the_transmission_error_searches_the_positions_together_as_one_by_one(de
     d = r.design
     curves = coning.working_curves(r)
     sections = [load.Section(d, r.outline, d.face_width / 2)] * 2 if split else None
+    from freecad_harmonic.core import parallel
     monkeypatch.setattr(load, "TOGETHER", 3)  # 7 positions: chunks of 3, 3 and 1
+    monkeypatch.setattr(parallel, "spare_cores", lambda: 2)  # side by side whatever the machine's load
     progress, twist = load.transmission_error(d, r.outline, curves, torque, count=7, sections=sections)
     alone = [load.torque_curve(d, r.outline, curves, [torque], s, sections)[0].twist for s in progress]
     assert np.allclose(twist, alone, rtol=1e-12, atol=0)
-    from freecad_harmonic.core import parallel
     monkeypatch.setattr(parallel, "workers", lambda count, most=None: 1)
     assert np.array_equal(load.transmission_error(d, r.outline, curves, torque, count=7, sections=sections)[1], twist)
 

@@ -11,7 +11,13 @@ import pytest
 from freecad_harmonic.core import parallel
 
 
-def test_results_come_in_the_pieces_order_whatever_ends_first():
+@pytest.fixture
+def two_cores(monkeypatch):
+    """Two spare cores whatever the machine's load (the threads' path under test)."""
+    monkeypatch.setattr(parallel, "spare_cores", lambda: 2)
+
+
+def test_results_come_in_the_pieces_order_whatever_ends_first(two_cores):
     def piece(i):
         time.sleep(0.02 * (5 - i))  # the last ends first
         return i * i
@@ -20,7 +26,7 @@ def test_results_come_in_the_pieces_order_whatever_ends_first():
     assert parallel.side_by_side(jobs, most=1) == [i * i for i in range(6)]
 
 
-def test_the_first_failing_piece_in_order_is_raised():
+def test_the_first_failing_piece_in_order_is_raised(two_cores):
     def fails(text, wait):
         time.sleep(wait)
         raise ValueError(text)
@@ -29,8 +35,7 @@ def test_the_first_failing_piece_in_order_is_raised():
         parallel.side_by_side(jobs)
 
 
-@pytest.mark.skipif(parallel.workers(2) < 2, reason="one core: the pieces run in the caller")
-def test_an_interrupt_leaves_at_once():
+def test_an_interrupt_leaves_at_once(two_cores):
     """SIGINT while the pieces run: KeyboardInterrupt in the caller within a fraction of
     a second, though each piece would take 3 s; the pieces not started never start."""
     started = []
@@ -45,4 +50,17 @@ def test_an_interrupt_leaves_at_once():
         parallel.side_by_side([lambda i=i: slow(i) for i in range(8)])
     assert time.monotonic() - t < 1.5
     time.sleep(3.2)  # the running pieces end; no other starts after the interrupt
-    assert len(started) == parallel.workers(8)
+    assert len(started) == 2
+
+
+def test_busy_cores_and_pool_workers_take_one_thread(monkeypatch):
+    """The cores' load leaves no spare core: one thread; a pool worker (single) one."""
+    import os
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1})
+    monkeypatch.setattr(os, "getloadavg", lambda: (2.0, 2.0, 2.0))
+    assert parallel.spare_cores() == 1 and parallel.workers(5) == 1
+    monkeypatch.setattr(os, "getloadavg", lambda: (0.2, 0.5, 0.5))
+    assert parallel.spare_cores() == 2 and parallel.workers(5) == 2 and parallel.workers(5, most=1) == 1
+    monkeypatch.setattr(parallel, "MOST", None)
+    parallel.single()
+    assert parallel.workers(5) == 1

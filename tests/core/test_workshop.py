@@ -115,8 +115,9 @@ def test_the_figures_after_the_section_are_the_same_side_by_side(monkeypatch):
     are those of one after another, bitwise."""
     import json
 
-    from freecad_harmonic.core import pipeline
+    from freecad_harmonic.core import parallel, pipeline
 
+    monkeypatch.setattr(parallel, "spare_cores", lambda: 2)  # threads whatever the machine's load
     for design in (Design(), Design(omega_band=0.2, tooth={"form": "involute"})):
         runs = []
         for workers in (1, 3):
