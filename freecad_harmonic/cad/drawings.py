@@ -50,6 +50,8 @@ TABLE_TEXT = 9.0
 CAPTION_TEXT = 5.0
 #: pitches across the detail view's circle
 DETAIL_PITCHES = 3.0
+
+
 def front_coarse():
     """Whether the front views remove hidden lines polygonally (CoarseView): on FreeCAD
     0.20, and in 1.0's GUI; exact in 1.0 without the GUI. Measured on the default drive

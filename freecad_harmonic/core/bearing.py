@@ -308,9 +308,9 @@ def ball_loads(bearing, load, offset=0.0):
 
 def ball_loads_by_energy(bearing, load, offset=0.0):
     """Q (N): the ball loads of :func:`ball_loads` by a second method, the minimum of
-    the complementary energy Q.G.Q / 2 - W Q.g + 3/5 C sum Q^(5/3) over Q >= 0 (scipy's
-    L-BFGS-B, the unknowns in units of W / Z_b). Slower; kept for the tests and the
-    benchmark that measure Newton's method against it."""
+    the complementary energy Q.G.Q / 2 - (w + W g).Q + 3/5 C sum Q^(5/3) over Q >= 0
+    (scipy's L-BFGS-B, the unknowns in units of max|w + W g| / (max|G| Z_b)). Slower;
+    kept for the tests and the benchmark that measure Newton's method against it."""
     flex, unit, cam = _influence(bearing, offset)
     push = load * unit + cam
     scale = float(np.abs(push).max() / np.abs(flex).max()) / bearing.balls
@@ -355,7 +355,7 @@ def pressure(bearing, load):
     without a bearing)."""
     if bearing is None:
         return 0.0
-    most = max(float(ball_loads(bearing, max(load, 0.0), offset)[0].max()) for offset, _, _ in _at_major_axis(bearing))
+    most = max(float(ball_loads(bearing, load, offset)[0].max()) for offset, _, _ in _at_major_axis(bearing))
     return bearing.pressure * most ** (1 / 3)
 
 

@@ -26,19 +26,24 @@ def single():
     MOST = 1
 
 
+def cores():
+    """Cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
 def spare_cores():
     """The cores this process may use that other work is not using: its cores less the
     load average of the last minute, at least one (the cores are busy when two test
     runs, or a study's workers, already fill them; threads then only contend)."""
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:  # not Linux
-        cores = os.cpu_count() or 1
+    mine = cores()
     try:
         busy = os.getloadavg()[0]
     except (AttributeError, OSError):
         busy = 0.0
-    return max(1, min(cores, int(cores - busy + 1)))  # this process's own share counts as spare
+    return max(1, min(mine, int(mine - busy + 1)))  # this process's own share counts as spare
 
 
 def workers(count, most=None):

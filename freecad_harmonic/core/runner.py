@@ -16,14 +16,7 @@ from contextlib import contextmanager, nullcontext
 
 from . import parallel
 from .errors import Cancelled, DesignError  # noqa: F401  (Cancelled: callers import it from here too)
-
-
-def cores():
-    """Cores this process may use."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not Linux
-        return os.cpu_count() or 1
+from .parallel import cores  # noqa: F401  (studies and the optimiser import it from here)
 
 
 def _python():
