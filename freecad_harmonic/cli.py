@@ -201,11 +201,11 @@ def cmd_envelope(args):
     limits = limits_from_args(args, data)
     design = Design.from_dict(data)
     staging = outputs.Staging(args.out, _inputs(args, data))  # the folder is checked before computing
-    painter = Painters(1)  # imports matplotlib while the engine runs, then draws both figures
+    painter = Painters(1)  # imports matplotlib while the engine runs, then draws the figures side by side
     try:
         result = run_design(design)
         with staging as tmp:
-            painter.send([("envelope_figures", result, tmp)])
+            painter.send([files.envelope_draws(result, tmp)])
             paths = files.write_envelope_outputs(result, tmp, limits)
             painter.wait()
     finally:

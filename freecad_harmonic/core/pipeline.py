@@ -146,15 +146,12 @@ def _junction_envelope(parts, boundary, space, X, Y, outline, table, phi, period
     extra = np.unique(extra[(extra > boundary.theta[0]) & (extra < boundary.theta[-1])])
     if not extra.size:
         return boundary.theta, boundary.r, boundary.phi, space.r_target
-    r, ph = np.empty(len(extra)), np.empty(len(extra))
-    for j, th in enumerate(extra):
-        i = int(np.searchsorted(boundary.theta, th))
-        near = boundary.position[[i - 1, i]]
-        lo, hi = max(int(near.min()) - 3, 0), min(int(near.max()) + 4, len(phi))
-        rays = np.array([th])
-        floor = np.interp(rays, boundary.theta, boundary.r) - 0.05 * scale
-        r[j:j + 1], ph[j:j + 1] = envelope.envelope_at(rays, X[lo:hi], Y[lo:hi], period, outline, table,
-                                                       phi[lo:hi], floor=floor, skip=ENVELOPE_SKIP * scale)
+    i = np.searchsorted(boundary.theta, extra)
+    near = boundary.position[np.concatenate([i - 1, i])]
+    lo, hi = max(int(near.min()) - 3, 0), min(int(near.max()) + 4, len(phi))
+    floor = np.interp(extra, boundary.theta, boundary.r) - 0.05 * scale
+    r, ph = envelope.envelope_at(extra, X[lo:hi], Y[lo:hi], period, outline, table, phi[lo:hi], floor=floor,
+                                 skip=ENVELOPE_SKIP * scale)
     theta = np.concatenate([boundary.theta, extra])
     order = np.argsort(theta, kind="stable")
     target = np.concatenate([space.r_target, np.interp(extra, boundary.theta, space.r_target)])

@@ -8,6 +8,18 @@ import os
 import numpy as np
 
 
+def envelope_draws(result, folder):
+    """[(function name, result, path)]: envelope.png and fit_deviation.png of one
+    result in ``folder``, and sections.png when the result has sections (a cup or
+    hat), each drawn by its function of :mod:`.plots` (named here, so that a
+    process that only hands them on never imports matplotlib)."""
+    draws = [("envelope_figure", result, os.path.join(folder, "envelope.png")),
+             ("deviation_figure", result, os.path.join(folder, "fit_deviation.png"))]
+    if result.section_curves:
+        draws.append(("sections_figure", result, os.path.join(folder, "sections.png")))
+    return draws
+
+
 def write_points(path, points):
     """CSV with header ``x,y`` (mm, circular-spline frame)."""
     np.savetxt(path, points, delimiter=",", header="x,y", comments="", fmt="%.9f")

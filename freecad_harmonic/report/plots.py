@@ -20,6 +20,7 @@ from matplotlib.figure import Figure
 from ..core.coning import EVEN_SHARE
 from ..core.figures import working_rays
 from ..core.fitting import evaluate
+from .files import envelope_draws
 
 FAMILY_CURVES = 90
 
@@ -73,12 +74,9 @@ def _save(draw, path, size, *args):
 
 
 def envelope_figures(result, folder):
-    """envelope.png and fit_deviation.png of one result in ``folder``, and
-    sections.png when the result has sections (a cup or hat)."""
-    envelope_figure(result, os.path.join(folder, "envelope.png"))
-    deviation_figure(result, os.path.join(folder, "fit_deviation.png"))
-    if result.section_curves:
-        sections_figure(result, os.path.join(folder, "sections.png"))
+    """Draw the figures of :func:`.files.envelope_draws` one after another."""
+    for name, *args in envelope_draws(result, folder):
+        globals()[name](*args)
 
 
 def sections_figure(result, path):
