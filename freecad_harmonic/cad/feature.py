@@ -321,10 +321,11 @@ class HarmonicDrive:
         width = built_width(obj, d)
         if not (self._kept("_cs", result, outer, width) and not obj.Shape.isNull()):  # else obj.Shape is it
             solid = shapes.circular_spline(result.pieces, d.z_circular, outer, width)
-            problem = shapes.solid_problem(solid)
+            volume = shapes.prism_volume(solid, width)  # exact, and faster than OCC's
+            problem = shapes.solid_problem(solid, volume=volume)
             if problem:
                 return self.refuse(obj, f"circular spline: {problem}; nothing was changed")
-            obj.CircularSplineVolume = shapes.prism_volume(solid, width)
+            obj.CircularSplineVolume = volume
             solid.Placement = obj.Placement
             obj.Shape = solid
             self._cs = (result, outer, width)

@@ -120,19 +120,24 @@ def sewn_solid(faces, what):
     return solid
 
 
-def solid_problem(shape, count=1):
+def solid_problem(shape, count=1, volume=None):
     """What keeps ``shape`` from being ``count`` valid solids of positive volume (one
-    phrase; count None: any number, at least one), or None when it is that."""
+    phrase; count None: any number, at least one), or None when it is that.
+    ``volume`` (mm^3): a one-solid shape's exact volume when the caller has it
+    (:func:`prism_volume`), taken instead of OCC's integration of every face."""
     if shape is None or shape.isNull():
         return "the body was not built"
     if not shape.isValid():
         return "its solid is not valid (OCC's check): the dimensions leave no proper body"
     if not shape.Solids or (count is not None and len(shape.Solids) != count):
         return f"it is {len(shape.Solids)} solids, not {count or 'at least one'}"
-    volumes = [s.Volume for s in shape.Solids]  # OCC integrates each: 0.13 s on the default ring
+    if volume is not None and len(shape.Solids) == 1:
+        volumes = [volume]
+    else:
+        volumes = [s.Volume for s in shape.Solids]  # OCC integrates each: 0.13 s on the default ring
     if any(not v > 0 for v in volumes):
         return "one of its solids has no volume"
-    total = volumes[0] if shape.ShapeType == "Solid" else shape.Volume  # a solid's is the one above
+    total = volumes[0] if shape.ShapeType == "Solid" or volume is not None else shape.Volume
     if not total > 0:
         return f"its volume is {total:.4g} mm^3"
     return None
@@ -244,66 +249,112 @@ def faces_at(shape, z):
 
 def section_area(shape, z=0.0, order=16):
     """Area (mm^2) of a prism's cross-section at height z: Green's theorem
-    A = 1/2 sum over the end faces' boundaries of the integral of (x dy - y dx),
-    Gauss-Legendre with ``order`` points on every knot span of every edge.
+    A = 1/2 sum over the end faces' boundaries of the integral of (x dy - y dx).
+
+    Lines and circular arcs in closed form (a line from p to q: p x q; an arc about c of
+    radius R turned by du about +-Z: c x (q - p) +- R^2 du), every other edge by
+    Gauss-Legendre with ``order`` points on every knot span (:func:`_edge_green`), the
+    B-spline edges that share a knot vector evaluated together (:func:`_splines_green`).
 
     OCC's own Shape.Volume integrates each face with a fixed number of points, so a
     face of many spans (a whole tooth space) comes out off by up to a few 1e-4; this
     rule is exact to rounding on the rational cubic B-splines the solids are made of
     (it is checked against a dense polygon in the tests)."""
-    import numpy as np
-
     xg, wg = np.polynomial.legendre.leggauss(order)
+    faces = [[_loop(w) for w in face.Wires] for face in faces_at(shape, z)]
+    edges = [e for loops in faces for loop in loops for e in loop[0]]
+    ends = [e for loops in faces for loop in loops for e in loop[1]]
+    parts = iter(_edges_green(edges, ends, xg, wg))  # all the edges at once
     total = 0.0
-    for face in faces_at(shape, z):
-        loops = sorted((abs(_loop_green(w, xg, wg)) for w in face.Wires), reverse=True)
-        total += loops[0] - sum(loops[1:])  # the outer boundary encloses the holes
+    for loops in faces:
+        sums = sorted((abs(sum(sign * next(parts) for sign in loop[2])) for loop in loops), reverse=True)
+        total += sums[0] - sum(sums[1:])  # the outer boundary encloses the holes
     return total / 2
 
 
-def _loop_green(wire, xg, wg):
-    """Integral of (x dy - y dx) once round a closed wire, each edge taken in the
-    direction that continues the chain (orientation flags are not trusted)."""
+def _loop(wire):
+    """(edges, ends, signs) of a closed wire: its edges in order, the points at each
+    one's first and last parameter, and +1 or -1 for each as its parameter direction
+    continues the chain or not (orientation flags are not trusted)."""
     edges = wire.OrderedEdges
-    first = edges[0]
-    u0, u1 = first.ParameterRange
-    nxt = [v.Point for v in edges[1].Vertexes] if len(edges) > 1 else []
-    start = first.valueAt(u1) if nxt and min((first.valueAt(u1) - q).Length for q in nxt) > \
-        min((first.valueAt(u0) - q).Length for q in nxt) else first.valueAt(u0)
-    here, total = start, 0.0
+    ends = []
     for edge in edges:
         u0, u1 = edge.ParameterRange
-        forward = (edge.valueAt(u0) - here).Length <= (edge.valueAt(u1) - here).Length
-        part = _edge_green(edge, xg, wg)
-        total += part if forward else -part
-        here = edge.valueAt(u1 if forward else u0)
-    return total
+        ends.append((edge.valueAt(u0), edge.valueAt(u1)))
+    # the chain starts at the end of the first edge that its second edge does not touch
+    nxt = ends[1] if len(edges) > 1 else ()
+    a, b = ends[0]
+    here = b if nxt and min((b - q).Length for q in nxt) > min((a - q).Length for q in nxt) else a
+    signs = []
+    for p, q in ends:
+        forward = (p - here).Length <= (q - here).Length
+        signs.append(1.0 if forward else -1.0)
+        here = q if forward else p
+    return edges, ends, signs
+
+
+def _edges_green(edges, ends, xg, wg):
+    """Integral of (x dy - y dx) along each edge in its parameter direction (ends: the
+    points at its first and last parameter)."""
+    out = np.zeros(len(edges))
+    splines = {}
+    for k, (edge, (p, q)) in enumerate(zip(edges, ends)):
+        curve = edge.Curve
+        kind = getattr(curve, "TypeId", "")
+        if kind == "Part::GeomLine":
+            out[k] = p.x * q.y - q.x * p.y
+        elif kind == "Part::GeomCircle":
+            u0, u1 = edge.ParameterRange
+            c, turn = curve.Center, (1.0 if curve.Axis.z > 0 else -1.0)
+            out[k] = c.x * (q.y - p.y) - c.y * (q.x - p.x) + turn * curve.Radius ** 2 * (u1 - u0)
+        elif kind == "Part::GeomBSplineCurve" and not curve.isPeriodic():
+            key = (curve.Degree, tuple(curve.getKnots()), tuple(curve.getMultiplicities()), edge.ParameterRange)
+            splines.setdefault(key, []).append(k)
+        else:
+            out[k] = _edge_green(edge, xg, wg)
+    for key, ks in splines.items():
+        out[ks] = _splines_green([edges[k] for k in ks], key, xg, wg)
+    return out
+
+
+def _splines_green(edges, key, xg, wg):
+    """Integral of (x dy - y dx) along B-spline edges that share ``key`` (degree,
+    knots, multiplicities, parameter range), Gauss-Legendre on every knot span. They
+    are evaluated all at once from their own poles, weights and knots (scipy's BSpline
+    of the homogeneous poles (w x, w y, w), one column triple per edge;
+    x = X / W, x' = (X' - x W') / W): many times faster than OCC point by point and the
+    same to 2e-14 on the default circular spline's edges (a test)."""
+    from scipy.interpolate import BSpline
+
+    degree, knots, mults, (u0, u1) = key
+    columns = []
+    for edge in edges:
+        curve = edge.Curve
+        weights = np.array(curve.getWeights())
+        poles = np.array([[p.x, p.y] for p in curve.getPoles()])
+        columns.append(np.column_stack([poles * weights[:, None], weights]))
+    spline = BSpline(np.repeat(knots, mults), np.concatenate(columns, axis=1), degree)
+    breaks = np.unique(np.r_[u0, u1, [k for k in knots if u0 < k < u1]])
+    half = np.diff(breaks) / 2
+    u = (breaks[:-1, None] + half[:, None] * (np.asarray(xg)[None, :] + 1)).ravel()
+    point = spline(u).reshape(len(u), len(edges), 3)
+    slope = spline.derivative()(u).reshape(len(u), len(edges), 3)
+    w = point[..., 2]
+    x, y = point[..., 0] / w, point[..., 1] / w
+    dx = (slope[..., 0] - x * slope[..., 2]) / w
+    dy = (slope[..., 1] - y * slope[..., 2]) / w
+    return (half[:, None] * np.asarray(wg)[None, :]).ravel() @ (x * dy - y * dx)
 
 
 def _edge_green(edge, xg, wg):
     """Integral of (x dy - y dx) along the edge in its parameter direction,
-    Gauss-Legendre on every knot span. A B-spline edge is evaluated at all its points at
-    once from its own poles, weights and knots (scipy's BSpline of the homogeneous
-    poles (w x, w y, w); x = X / W, x' = (X' - x W') / W): 3.5 times faster than OCC
-    point by point, the same to 2e-14 on the default circular spline's 1011 edges; other
-    curves (lines, arcs, periodic splines) point by point."""
+    Gauss-Legendre on every knot span: a B-spline edge from its poles
+    (:func:`_splines_green`), other curves point by point."""
     u0, u1 = edge.ParameterRange
     curve = edge.Curve
     if getattr(curve, "TypeId", "") == "Part::GeomBSplineCurve" and not curve.isPeriodic():
-        from scipy.interpolate import BSpline
-
-        weights = np.array(curve.getWeights())
-        poles = np.array([[p.x, p.y] for p in curve.getPoles()])
-        spline = BSpline(np.repeat(curve.getKnots(), curve.getMultiplicities()),
-                         np.column_stack([poles * weights[:, None], weights]), curve.Degree)
-        breaks = np.unique(np.r_[u0, u1, [k for k in curve.getKnots() if u0 < k < u1]])
-        half = np.diff(breaks) / 2
-        u = (breaks[:-1, None] + half[:, None] * (np.asarray(xg)[None, :] + 1)).ravel()
-        point, slope = spline(u), spline.derivative()(u)
-        x, y = point[:, 0] / point[:, 2], point[:, 1] / point[:, 2]
-        dx = (slope[:, 0] - x * slope[:, 2]) / point[:, 2]
-        dy = (slope[:, 1] - y * slope[:, 2]) / point[:, 2]
-        return float(np.sum((half[:, None] * np.asarray(wg)[None, :]).ravel() * (x * dy - y * dx)))
+        key = (curve.Degree, tuple(curve.getKnots()), tuple(curve.getMultiplicities()), edge.ParameterRange)
+        return float(_splines_green([edge], key, xg, wg)[0])
     breaks = [u0, u1]
     if hasattr(curve, "getKnots"):
         breaks = sorted({u0, u1, *[k for k in curve.getKnots() if u0 < k < u1]})
