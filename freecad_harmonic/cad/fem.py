@@ -21,8 +21,9 @@ formulas):
 Mesh: the cross-section is meshed in its plane with size h = min(0.5 m, t / 4)
 (coarse: min(m, t / 2)), finer where the outline curves (tooth roots and tips, 16
 elements per full turn of the boundary); that triangle mesh is swept along the face
-width in 6 (coarse: 3) layers, denser towards the free end, and every prism split into
-tetrahedra. Sweeping is what keeps a 200-tooth ring solvable in a minute: the
+width in 4 layers, two of them over the last fifth at the free end (coarse: 3 layers;
+a coned tooth ring: 12, coarse 6, over its whole width), and every prism split into
+tetrahedra (:data:`.stress.MESHES`). Sweeping is what keeps a 200-tooth ring solvable in a minute: the
 stresses vary slowly along the face width and fast across the tooth roots.
 """
 import contextlib
@@ -96,9 +97,10 @@ def mesh(section, geometry, design, settings, workdir, gmsh, poll=None):
     h = stress.element_size(design, settings, geometry.root - geometry.bore)
     n = spec["layers"]
     first = n // 2
-    grading = "0.6, 1"
+    grading = f"{spec['split']!r}, 1"
     if stress.coned(design, settings):  # the whole face width: as fine at both ends
-        first, n, grading = n, 2 * n, "0.5, 1"
+        n = spec["coned"]
+        first, grading = n // 2, "0.5, 1"
     geo = calculix.gmsh_sweep(h, geometry.half_width, first, n, grading, os.cpu_count() or 1)
     with open(os.path.join(workdir, "mesh.geo"), "w") as f:
         f.write(geo)

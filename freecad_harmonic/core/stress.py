@@ -44,10 +44,16 @@ from .material import PARAMS  # the stress settings table: one source of the key
 PARAM = {p.key: p for p in PARAMS}
 
 #: element sizes per mesh, in multiples of m and of the wall thickness t (the smaller
-#: wins), and the element layers over the half face width (graded to the free end)
+#: wins); the element layers over a ring's half face width, half of them (rounded
+#: down) over its first ``split`` share from the middle plane and the rest over the
+#: share up to the free end, where the stresses change along the width; a coned tooth
+#: ring's ``coned`` layers over its whole face width, half up to its middle. The
+#: default's 4 layers split at 0.8 (two of 2 mm, two of 0.5 mm at the free end on the
+#: default ring) are within 4.1 % of 12 layers on every stress figure, as 6 layers split
+#: at 0.6 were within 4.6 %, in half the time (docs/BENCHMARKS.md, session 24)
 MESHES = {
-    "default": dict(per_module=0.5, per_wall=0.25, layers=6),
-    "coarse": dict(per_module=1.0, per_wall=0.5, layers=3),
+    "default": dict(per_module=0.5, per_wall=0.25, layers=4, split=0.8, coned=12),
+    "coarse": dict(per_module=1.0, per_wall=0.5, layers=3, split=0.6, coned=6),
 }
 
 
