@@ -10,11 +10,19 @@ docs/BENCHMARKS.md (session 23).
 The threads are daemons and the caller waits on them only while nothing goes wrong:
 an interrupt (Ctrl-C, SIGTERM's handler) or an error in the calling thread leaves at
 once, the threads start no further piece, and the process's exit does not wait for the
-piece they are in (a pool's workers would be joined at exit).
+piece they are in (a pool's workers would be joined at exit). The threads block
+SIGINT and SIGTERM, so that the kernel gives them to the calling thread, and the caller
+wakes every WAKE s while it waits, so that a signal is handled at once wherever it
+landed.
 """
 import os
+import signal
 import threading
 
+#: the signals the threads leave to the calling thread
+HELD = (signal.SIGINT, signal.SIGTERM)
+#: how often (s) the caller wakes while it waits for the threads
+WAKE = 0.05
 #: the most threads any piece of work takes in this process (None: the spare cores);
 #: a study's pool workers are one design a core already and set it to 1 (:func:`single`)
 MOST = None
@@ -71,6 +79,8 @@ def side_by_side(jobs, most=None):
     stop = threading.Event()
 
     def work():
+        if hasattr(signal, "pthread_sigmask"):  # the process's SIGINT and SIGTERM go to the caller's thread
+            signal.pthread_sigmask(signal.SIG_BLOCK, HELD)
         while not stop.is_set():
             with lock:
                 i = next(queue, None)
@@ -86,7 +96,8 @@ def side_by_side(jobs, most=None):
         for t in threads:
             t.start()
         for t in threads:
-            t.join()
+            while t.is_alive():
+                t.join(WAKE)  # a signal handled within WAKE s, whichever thread the kernel gave it to
     finally:
         stop.set()  # on an interrupt here: no piece after the running ones
     for exc in errors:

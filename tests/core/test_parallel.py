@@ -43,12 +43,19 @@ def test_an_interrupt_leaves_at_once(two_cores):
     def slow(i):
         started.append(i)
         time.sleep(3.0)
-    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
-    t = time.monotonic()
-    with pytest.raises(KeyboardInterrupt):
-        parallel.side_by_side([lambda i=i: slow(i) for i in range(8)])
-    assert time.monotonic() - t < 1.5
+    # Python's own SIGINT handler and an open mask, whatever the tests before left
+    handler = signal.signal(signal.SIGINT, signal.default_int_handler)
+    mask = signal.pthread_sigmask(signal.SIG_UNBLOCK, [signal.SIGINT])
+    try:
+        timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
+        timer.start()
+        t = time.monotonic()
+        with pytest.raises(KeyboardInterrupt):
+            parallel.side_by_side([lambda i=i: slow(i) for i in range(8)])
+        assert time.monotonic() - t < 1.5
+    finally:
+        signal.signal(signal.SIGINT, handler)
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
     time.sleep(3.2)  # the running pieces end; no other starts after the interrupt
     assert len(started) == 2
 
