@@ -37,7 +37,7 @@ import FreeCAD as App
 
 from ..core import calculix, stress
 from ..core.errors import Cancelled, DesignError  # noqa: F401  (fem.Cancelled: the GUI catches it)
-from . import freecad_path, programs
+from . import fem_results, freecad_path, programs
 from .fem_model import cross_section, model_solid
 
 
@@ -303,7 +303,8 @@ def analyse(doc, design, result, curve, settings, workdir, progress=None, cancel
         corners = calculix.corner_tetrahedra(fea.inp_file_name, node_ids)  # the input read once for both
         triangles = calculix.mid_plane_triangles(corners, points, slice_z)
         surface = calculix.boundary_triangles(corners, points)
-        fea.load_results()
+        with fem_results.vectorised():  # FreeCAD's import, its per-node steps in numpy
+            fea.load_results()
         timings["results"] = time.perf_counter() - t0
         timings["total"] = time.perf_counter() - start
         figures.update(model=settings.model, mesh=settings.mesh, quarter=quarter, element_size=h, slice_z=slice_z,

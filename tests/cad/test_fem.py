@@ -18,7 +18,7 @@ from hypothesis import given, settings as hsettings, strategies as st, HealthChe
 from .conftest import freecad
 
 App = freecad()
-from freecad_harmonic.cad import bodies, fem  # noqa: E402
+from freecad_harmonic.cad import bodies, fem, fem_results  # noqa: E402
 from freecad_harmonic.core import Design, run_design, stress  # noqa: E402
 from freecad_harmonic.core.errors import DesignError  # noqa: E402
 from freecad_harmonic.core.kinematics import wave_generator  # noqa: E402
@@ -101,6 +101,17 @@ def test_toothed_ring_analysis_objects_results_and_reopen(doc, tmp_path):
     assert mesh.FemMesh.NodeCount > 4 * mesh.FemMesh.VolumeCount / 5
     result = next(o for o in analysis.Group if o.isDerivedFrom("Fem::FemResultObject"))
     assert max(result.vonMises) == pytest.approx(fig["von_mises"]["value"], rel=0.02)
+    # the import's per-node steps (cad.fem_results, numpy) give FreeCAD's own on every node
+    from femresult import resulttools
+    tensors = zip(*(getattr(result, name) for name in fem_results.STRESS))
+    theirs = np.array([(resulttools.calculate_von_mises(t), *resulttools.calculate_principal_stress_std(t))
+                       for t in tensors])
+    ours = np.column_stack([result.vonMises, result.PrincipalMax, result.PrincipalMed, result.PrincipalMin,
+                            result.MaxShear])
+    assert len(ours) == result.Mesh.FemMesh.NodeCount > 10000
+    assert np.max(np.abs(ours - theirs)) <= 1e-12 * np.max(np.abs(theirs))
+    lengths = resulttools.calculate_disp_abs(result.DisplacementVectors)
+    assert np.max(np.abs(np.array(result.DisplacementLengths) - lengths)) <= 1e-12 * max(lengths)
     # the teeth concentrate the bending at their roots: above the bare wall's theory
     wall_theory = thin_ring_beam(d, d.rim, 210000.0)
     assert fig["von_mises"]["where"] == "tooth root"
