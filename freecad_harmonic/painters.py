@@ -60,12 +60,13 @@ class Painters:
                     from .report import plots  # noqa: F401  (imported before the job arrives)
                     with os.fdopen(read, "rb") as fh:
                         where = fh.read().decode()
-                    code = 0
                     if where:
                         with open(where, "rb") as fh:
                             job = pickle.load(fh)
                         os.remove(where)
                         code = _draw(job)
+                    else:  # no job: the run failed, nothing to draw
+                        code = 0
                 finally:
                     os._exit(code)
             os.close(read)
