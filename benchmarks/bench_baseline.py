@@ -17,6 +17,7 @@ on a machine whose speed swings from minute to minute (a VM's neighbours): the r
 docs/BENCHMARKS.md come from runs like these.
 """
 import argparse
+import io
 import json
 import os
 import platform
@@ -57,11 +58,8 @@ def unpack(revision, into):
                           capture_output=True).stdout
     path = os.path.join(into, revision)
     os.makedirs(path)
-    with tempfile.TemporaryFile() as fh:
-        fh.write(data)
-        fh.seek(0)
-        with tarfile.open(fileobj=fh) as tar:
-            tar.extractall(path)
+    with tarfile.open(fileobj=io.BytesIO(data)) as tar:
+        tar.extractall(path)
     return path
 
 

@@ -23,8 +23,9 @@ Mesh: the cross-section is meshed in its plane with size h = min(0.5 m, t / 4)
 elements per full turn of the boundary); that triangle mesh is swept along the face
 width in 4 layers, two of them over the last fifth at the free end (coarse: 3 layers;
 a coned tooth ring: 12, coarse 6, over its whole width), and every prism split into
-tetrahedra (:data:`.stress.MESHES`). Sweeping is what keeps a 200-tooth ring solvable in about half a minute: the
-stresses vary slowly along the face width and fast across the tooth roots.
+tetrahedra (:data:`.stress.MESHES`). Sweeping is what keeps a 200-tooth ring solvable
+in about half a minute: the stresses vary slowly along the face width and fast across
+the tooth roots.
 """
 import contextlib
 import io

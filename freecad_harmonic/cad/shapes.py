@@ -131,13 +131,11 @@ def solid_problem(shape, count=1, volume=None):
         return "its solid is not valid (OCC's check): the dimensions leave no proper body"
     if not shape.Solids or (count is not None and len(shape.Solids) != count):
         return f"it is {len(shape.Solids)} solids, not {count or 'at least one'}"
-    if volume is not None and len(shape.Solids) == 1:
-        volumes = [volume]
-    else:
-        volumes = [s.Volume for s in shape.Solids]  # OCC integrates each: 0.13 s on the default ring
+    exact = volume is not None and len(shape.Solids) == 1
+    volumes = [volume] if exact else [s.Volume for s in shape.Solids]  # OCC: 0.13 s on the default ring
     if any(not v > 0 for v in volumes):
         return "one of its solids has no volume"
-    total = volumes[0] if shape.ShapeType == "Solid" or volume is not None else shape.Volume
+    total = volumes[0] if exact or shape.ShapeType == "Solid" else shape.Volume  # a solid's is the one above
     if not total > 0:
         return f"its volume is {total:.4g} mm^3"
     return None
@@ -307,14 +305,24 @@ def _edges_green(edges, ends, xg, wg):
             u0, u1 = edge.ParameterRange
             c, turn = curve.Center, (1.0 if curve.Axis.z > 0 else -1.0)
             out[k] = c.x * (q.y - p.y) - c.y * (q.x - p.x) + turn * curve.Radius ** 2 * (u1 - u0)
-        elif kind == "Part::GeomBSplineCurve" and not curve.isPeriodic():
-            key = (curve.Degree, tuple(curve.getKnots()), tuple(curve.getMultiplicities()), edge.ParameterRange)
-            splines.setdefault(key, []).append(k)
         else:
-            out[k] = _edge_green(edge, xg, wg)
+            key = _spline_key(edge)
+            if key is None:  # any other curve, point by point
+                out[k] = _edge_green(edge, xg, wg)
+            else:  # a B-spline, with the others of the same knots
+                splines.setdefault(key, []).append(k)
     for key, ks in splines.items():
         out[ks] = _splines_green([edges[k] for k in ks], key, xg, wg)
     return out
+
+
+def _spline_key(edge):
+    """(degree, knots, multiplicities, parameter range) of a non-periodic B-spline edge,
+    the edges :func:`_splines_green` evaluates together; None for any other edge."""
+    curve = edge.Curve
+    if getattr(curve, "TypeId", "") != "Part::GeomBSplineCurve" or curve.isPeriodic():
+        return None
+    return curve.Degree, tuple(curve.getKnots()), tuple(curve.getMultiplicities()), edge.ParameterRange
 
 
 def _splines_green(edges, key, xg, wg):
@@ -350,11 +358,11 @@ def _edge_green(edge, xg, wg):
     """Integral of (x dy - y dx) along the edge in its parameter direction,
     Gauss-Legendre on every knot span: a B-spline edge from its poles
     (:func:`_splines_green`), other curves point by point."""
+    key = _spline_key(edge)
+    if key is not None:
+        return float(_splines_green([edge], key, xg, wg)[0])
     u0, u1 = edge.ParameterRange
     curve = edge.Curve
-    if getattr(curve, "TypeId", "") == "Part::GeomBSplineCurve" and not curve.isPeriodic():
-        key = (curve.Degree, tuple(curve.getKnots()), tuple(curve.getMultiplicities()), edge.ParameterRange)
-        return float(_splines_green([edge], key, xg, wg)[0])
     breaks = [u0, u1]
     if hasattr(curve, "getKnots"):
         breaks = sorted({u0, u1, *[k for k in curve.getKnots() if u0 < k < u1]})
