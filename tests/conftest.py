@@ -52,9 +52,10 @@ SHARE_ENV = "FH_SHARE"
 
 def pytest_configure(config):
     config.addinivalue_line(
-        "markers", "once_on(version): tests/run_all.sh runs this test on that FreeCAD version only (its "
-        "subject is not FreeCAD's but CalculiX's physics), its twin marked "
-        "for the other; a run of one version alone runs both")
+        "markers", "once_on(version): tests/run_all.sh runs this test (or this case of a parametrized "
+        "test) on that FreeCAD version only: its subject does not change with FreeCAD's version "
+        "(CalculiX's physics, one more size of a solid the other cases build on both), and the "
+        "same code runs on the other version in a twin; a run of one version alone runs both")
 
 
 def pytest_collection_modifyitems(config, items):

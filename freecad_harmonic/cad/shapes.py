@@ -176,9 +176,17 @@ def sector_prism(sectors, width, rim=None):
 
 
 def counter_clockwise(wire):
-    """True when the closed wire runs counter-clockwise about +Z (shoelace)."""
-    pts = wire.discretize(Number=max(64, 8 * len(wire.Edges)))
-    return sum(a.x * b.y - b.x * a.y for a, b in zip(pts, pts[1:] + pts[:1])) > 0
+    """True when the closed planar wire runs counter-clockwise about +Z: its signed
+    area 1/2 sum of the integral of (x dy - y dx) along each edge as the wire runs
+    (OrderedEdges, in the wire's order; an edge oriented "Reversed" is run against its
+    parameter) is positive. The edges' integrals are section_area's (closed form, or
+    Gauss-Legendre per knot span): a polyline of the whole wire took 0.6 s on a
+    drawing's outline of a few thousand edges."""
+    edges = wire.OrderedEdges
+    ends = [(edge.valueAt(edge.ParameterRange[0]), edge.valueAt(edge.ParameterRange[1])) for edge in edges]
+    xg, wg = np.polynomial.legendre.leggauss(8)
+    parts = _edges_green(edges, ends, xg, wg)
+    return sum(-v if edge.Orientation == "Reversed" else v for edge, v in zip(edges, parts)) > 0
 
 
 def _chain_ends(edges):

@@ -37,6 +37,9 @@ DEFLECTION = 5e-6
 #: spacing of the flexspline tooth's points, x m (0.4 um at m = 0.2: their chords lie
 #: within 1e-6 m of the curve)
 SPACING = 2e-3
+#: the depth search's reach, x m: a point farther than that from the circular spline
+#: is clear of it (or, inside, deep in it) by more than PENETRATION (0.01 mm at m = 0.2)
+REACH = 0.05
 
 
 def section(shape, z, deflection, within):
@@ -77,27 +80,36 @@ class CircularSplineBoundary:
     """The circular spline's toothed bore near +Y as a polar graph r(theta) (the tooth
     space is one: each ray meets it once), sampled within DEFLECTION m."""
 
-    def __init__(self, wire_points, pitch):
+    def __init__(self, wire_points, pitch, module):
         r, t = polar(wire_points)
         keep = np.abs(t) < 2.5 * pitch
         order = np.argsort(t[keep])
         self.p = wire_points[keep][order]
         self.r, self.t = r[keep][order], t[keep][order]
         self.tree = cKDTree(self.p)
+        # beyond REACH of every vertex a point is REACH - (half the longest segment)
+        # from the polyline at least: its depth is then given as +-REACH (the sign
+        # exact), which the sweep's maximum and its verdict never take for a real one
+        self.reach = max(REACH * module, 2 * np.hypot(*np.diff(self.p, axis=0).T).max())
 
     def depth(self, q):
         """Signed distance of points q into the material (positive: inside, beyond
-        r(theta)), to the nearest of the two segments at the nearest vertex."""
-        _, j = self.tree.query(q)
+        r(theta)), to the nearest of the two segments at the nearest vertex; +-reach
+        for points farther than that from every vertex (the KD-tree stops there)."""
+        r, t = polar(q)
+        inside = r > np.interp(t, self.t, self.r)
+        out = np.where(inside, self.reach, -self.reach)
+        dist, j = self.tree.query(q, distance_upper_bound=self.reach)
+        near = np.isfinite(dist)
+        q, j = q[near], j[near]
         best = np.full(len(q), np.inf)
         for a, b in ((j - 1, j), (j, j + 1)):
             a, b = np.clip(a, 0, len(self.p) - 1), np.clip(b, 0, len(self.p) - 1)
             pa, ab = self.p[a], self.p[b] - self.p[a]
             u = np.clip(np.einsum("ij,ij->i", q - pa, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300), 0, 1)
             best = np.minimum(best, np.hypot(*(q - pa - u[:, None] * ab).T))
-        r, t = polar(q)
-        outside = r > np.interp(t, self.t, self.r)
-        return np.where(outside, best, -best)
+        out[near] = np.where(inside[near], best, -best)
+        return out
 
 
 def sweep(tooth, wg, boundary, module, count=1801):
@@ -172,7 +184,7 @@ def test_default_ring_as_built_meshes_without_penetration(doc, tmp_path):
     assert r_n == pytest.approx(d.r_m, abs=0.5 * TOOTH_FIT * m)
     assert d.r_f - r_n > 1.5 * m  # 2 m below the pitch circle, not on it
     boundary = CircularSplineBoundary(rings(section(cs, w / 2, defl, 3 * d.pitch_angle), 2 * m)[-1],
-                                      d.pitch_angle)
+                                      d.pitch_angle, m)
     depth = sweep(_tooth(outer, r_n, d.z_flex, m), _wg(d, r_n, d.omega_star), boundary, m)
     assert depth < PENETRATION * m, f"the built flexspline penetrates the built circular spline by {depth * 1e3:.4f} um"
 
@@ -188,7 +200,7 @@ def test_default_cup_as_built_meshes_without_penetration_at_every_section(doc, t
     r_n = 0.5 * (polar(outer)[0].mean() + polar(inner)[0].mean())  # the middle of the tube wall
     assert r_n == pytest.approx(d.r_m, abs=1e-6 * m)  # round arcs: exact
     boundary = CircularSplineBoundary(rings(section(cs, w / 2, defl, 3 * d.pitch_angle), 2 * m)[-1],
-                                      d.pitch_angle)
+                                      d.pitch_angle, m)
     rows = obj.Proxy.result(obj).figures["sections"]
     for row in rows:
         z = row["z"] - (d.length - w)  # the drive's frame: the tooth ring over 0 .. b

@@ -22,7 +22,10 @@ def wrap(deg):
     return (deg + 180.0) % 360.0 - 180.0
 
 
-@pytest.mark.parametrize("z_flex, z_circular, module", [(80, 82, 0.5), (120, 124, 0.4)])
+# one size on each FreeCAD version (tests/conftest.py, once_on)
+@pytest.mark.parametrize("z_flex, z_circular, module", [
+    pytest.param(80, 82, 0.5, marks=pytest.mark.once_on("1.0")),
+    pytest.param(120, 124, 0.4, marks=pytest.mark.once_on("0.20"))])
 def test_turning_the_input_turns_the_output_at_the_ratio(doc, z_flex, z_circular, module):
     drive = make_harmonic_drive(doc, ZFlex=z_flex, ZCircular=z_circular, Module=module)
     asm = assembly.make_assembly(drive)

@@ -2,6 +2,7 @@
 the type chosen in the dialog, every type writes a file that its own reader takes
 back (ezdxf, FreeCAD's STEP and STL readers, the CSV's numbers), an unknown type is
 one line naming the types, and each filter proposes its own file name."""
+import math
 import os
 
 import pytest
@@ -68,9 +69,15 @@ def test_the_stl_takes_the_drives_tolerance(drive, tmp_path):
     coarse = Mesh.Mesh(exports.export(drive, str(tmp_path / "coarse.stl")))
     assert fine.isSolid() and coarse.isSolid()
     assert coarse.CountFacets < 0.8 * fine.CountFacets
+    faces = drive.Shape.Faces
     for mesh, tol in ((fine, m / 50), (coarse, m / 10)):
         for p in mesh.Points[::max(1, mesh.CountPoints // 12)]:  # a dozen spread over the mesh
-            gap = drive.Shape.distToShape(Part.Vertex(p.x, p.y, p.z))[0]
+            # the distance to the solid, from the faces whose box grown by tol holds the
+            # vertex (a face nearer than tol has to be one: the whole shape's distToShape
+            # took 1.4 s a point on FreeCAD 0.20); none: farther than tol
+            box = App.BoundBox(p.x - tol, p.y - tol, p.z - tol, p.x + tol, p.y + tol, p.z + tol)
+            vertex = Part.Vertex(p.x, p.y, p.z)
+            gap = min((f.distToShape(vertex)[0] for f in faces if f.BoundBox.intersect(box)), default=math.inf)
             assert gap <= tol * 1.01
     for bad in (m / 500, m):
         drive.StlTolerance = bad

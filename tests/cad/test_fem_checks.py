@@ -24,6 +24,7 @@ def default():
     return run_design(Design())
 
 
+@pytest.mark.once_on("1.0")
 def test_rim_against_the_annulus(default):
     """The rim's give (Michell's annulus in plane stress) against CalculiX from a thin
     rim to one three times its radius across: the formula is the softer, by less than
@@ -81,6 +82,7 @@ def test_the_tooth_formula_is_within_ten_percent_of_calculix(seed):
         assert root["formula"] / root["fem"] == pytest.approx(1.0, abs=ROOT_WITHIN), (form, r.design.rim, c["height_mm"])
 
 
+@pytest.mark.once_on("1.0")
 def test_the_tooth_model_is_converged(default, monkeypatch):
     """The CalculiX tooth model itself: a mesh twice as fine and a row of more teeth each
     change its figure by a few per cent at most (so the 10 % above is the formula's)."""

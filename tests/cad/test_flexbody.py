@@ -51,7 +51,33 @@ def tooth(d, outline):
     return bodies.tooth_curve(outline, 0.02 * d.module, d.r_m, d.module)
 
 
-@pytest.mark.parametrize("z_flex, module", [(80, 1.0), (100, 0.2), (120, 0.2), (400, 0.2)])
+def test_counter_clockwise_is_the_wires_own_direction_round_z():
+    """shapes.counter_clockwise (the edges' exact integrals, signed by their
+    orientation in the wire) against the shoelace of the wire's polyline in the order
+    OCC runs it (Wire.discretize follows the wire), on every end-face wire of a ring
+    flexspline (B-spline teeth, lines, arcs) and a circle and a square, each both ways."""
+    d = Design.from_dict({"z_flex": 80, "z_circular": 82, "module": 1.0})
+    fs = bodies.flexspline(d, wave_generator(d), tooth(d, run_design(d).outline), 3.0, deformed=True)
+    wires = [w for f in fs.Faces if isinstance(f.Surface, Part.Plane) for w in f.Wires]
+    wires.append(Part.Wire(Part.Circle(App.Vector(1, 2, 0), App.Vector(0, 0, 1), 2).toShape()))
+    corners = [App.Vector(*p) for p in ((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 0))]
+    wires.append(Part.makePolygon(corners))
+    assert len(wires) >= 4
+    seen = set()
+    for wire in wires:
+        for w in (wire, wire.reversed()):
+            pts = np.array([[p.x, p.y] for p in w.discretize(Deflection=1e-4)])
+            shoelace = 0.5 * np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1])
+            assert abs(shoelace) > 1e-3
+            assert shapes.counter_clockwise(w) == (shoelace > 0)
+            seen.add(shoelace > 0)
+    assert seen == {True, False}
+
+
+# the two large sizes once a suite each (tests/conftest.py, once_on), the two small on both
+@pytest.mark.parametrize("z_flex, module", [(80, 1.0), (100, 0.2),
+                                            pytest.param(120, 0.2, marks=pytest.mark.once_on("1.0")),
+                                            pytest.param(400, 0.2, marks=pytest.mark.once_on("0.20"))])
 def test_ring_flexspline_and_wave_generator_are_single_valid_solids(z_flex, module):
     d = Design.from_dict({"z_flex": z_flex, "z_circular": z_flex + 2, "module": module})
     r = run_design(d)
@@ -180,7 +206,12 @@ def body_design(request):
     return d, run_design(d)
 
 
-@pytest.mark.parametrize("deformed", [False, True])
+# a cup and a hat through STEP on each FreeCAD version, one round and one deformed
+# (tests/conftest.py, once_on)
+@pytest.mark.parametrize("body_design, deformed", [
+    pytest.param(kind, deformed, marks=pytest.mark.once_on(version))
+    for kind, deformed, version in (("cup", False, "0.20"), ("hat", True, "0.20"), ("cup", True, "1.0"),
+                                    ("hat", False, "1.0"))], indirect=["body_design"])
 def test_cup_and_hat_are_valid_single_solids_through_step(body_design, deformed, tmp_path):
     d, r = body_design
     solid = flexbody.flexspline_body(d, r, r.figures["sections"], lambda o: tooth(d, o), deformed=deformed)
