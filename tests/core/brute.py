@@ -2,11 +2,12 @@
 
 Nothing of the engine's envelope code is used: the tooth is placed with the wave
 generator's exact pose (no table) at a uniform grid of thousands of wave-generator
-angles, every placed segment is intersected exactly with every ray by plain
-broadcasting, and the largest radius is kept. A uniform grid can only miss the
+angles, every placed segment is intersected exactly with every ray that its angular span
+covers, and the largest radius is kept. A uniform grid can only miss the
 boundary between its angles, so the brute force is a *lower bound* of the exact
 boundary (to within its step, about 1e-4 m for a sharp corner at 40 001 angles):
-the engine may lie above it by that much, never below it.
+the engine may lie above it by that much, never below it. (Only the ray-segment pairs
+that cannot meet are left out: those outside the segment's angular span.)
 """
 import numpy as np
 
@@ -24,24 +25,47 @@ def tooth_in_cs_frame(outline, wg, phi):
 
 def envelope(outline, wg, rays, period, n_phi, budget=4e6):
     """Largest radius on each ray over n_phi uniform angles in [-90, 90] deg and the
-    three copies (this tooth space and its neighbours)."""
+    three copies (this tooth space and its neighbours).
+
+    Every placed segment a -> b is intersected with every ray its angular span covers
+    (the polar angles atan2(x, y) of its ends, clockwise from +Y like the rays; a ray
+    outside that span cannot meet a segment that stays clear of the axis): there the ray
+    u = (sin t, cos t) meets it at r = (a x d) / (u x d), d = b - a, the same formula as
+    intersecting every ray with every segment, only without the pairs that miss."""
     rays = np.asarray(rays, float)
+    order = np.argsort(rays, kind="stable")
+    sorted_rays = rays[order]
     phi_all = np.linspace(-np.pi / 2, np.pi / 2, n_phi)
     best = np.full(len(rays), -np.inf)
-    chunk = max(1, int(budget // (len(rays) * len(outline))))
+    chunk = max(1, int(budget // (4 * len(outline))))
     for start in range(0, n_phi, chunk):
         X, Y = tooth_in_cs_frame(outline, wg, phi_all[start:start + chunk])
-        ax, ay = X[None, :, :-1], Y[None, :, :-1]
-        dx, dy = X[None, :, 1:] - ax, Y[None, :, 1:] - ay
+        assert np.all(Y > 0), "the brute force takes teeth above the axis (polar angles within 90 deg of +Y)"
+        ax, ay, bx, by = X[:, :-1].ravel(), Y[:, :-1].ravel(), X[:, 1:].ravel(), Y[:, 1:].ravel()
+        dx, dy = bx - ax, by - ay
+        cross = ax * dy - ay * dx
+        ta, tb = np.arctan2(ax, ay), np.arctan2(bx, by)
+        low, high = np.minimum(ta, tb), np.maximum(ta, tb)
         for copy in (-1, 0, 1):
-            ang = rays - copy * period
-            ux, uy = np.sin(ang)[:, None, None], np.cos(ang)[:, None, None]
-            den = ux * dy - uy * dx
-            with np.errstate(divide="ignore", invalid="ignore"):
-                r = (ax * dy - ay * dx) / den
-                t = (ax * uy - ay * ux) / den
-            r = np.where((den != 0) & (t >= 0) & (t <= 1) & (r > 0), r, -np.inf)
-            best = np.maximum(best, r.max(axis=(1, 2)))
+            ang = sorted_rays - copy * period  # still ascending
+            i0 = np.searchsorted(ang, low, "left")
+            count = np.searchsorted(ang, high, "right") - i0
+            hit = np.flatnonzero(count > 0)
+            ends = np.cumsum(count[hit])
+            first = 0
+            while first < len(hit):  # blocks of about ``budget`` pairs
+                last = max(first + 1, int(np.searchsorted(ends, ends[first] + budget, "right")))
+                block = hit[first:last]
+                n = count[block]
+                seg = np.repeat(block, n)  # each (segment, ray) pair the span covers
+                ray = i0[seg] + np.arange(len(seg)) - np.repeat(np.cumsum(n) - n, n)
+                ux, uy = np.sin(ang[ray]), np.cos(ang[ray])
+                den = ux * dy[seg] - uy * dx[seg]
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    r = cross[seg] / den
+                ok = (den != 0) & (r > 0)
+                np.maximum.at(best, order[ray[ok]], r[ok])
+                first = last
     return best
 
 

@@ -108,3 +108,35 @@ def test_the_floor_prunes_only_what_stays_below_it(seed, positions, vertices, dr
     assert np.array_equal(pruned.max(axis=0), best)
     k = np.argmax(hits, axis=0)
     assert np.array_equal(owner[k, np.arange(len(rays))], who[k, np.arange(len(rays))])
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1), vertices=st.integers(3, 25), n_phi=st.integers(1, 20),
+       omega=st.floats(0.8, 1.2), count=st.integers(1, 12))
+def test_the_brute_forces_span_pruning_keeps_every_hit(seed, vertices, n_phi, omega, count):
+    """The tests' brute force (tests/core/brute.envelope) intersects each placed segment
+    with the rays its angular span covers only; here against every ray with every
+    segment, each pair solved as a 2 x 2 system (_largest_hit), on a random polyline
+    tooth and random rays, unsorted: the same largest radius on every ray."""
+    from freecad_harmonic.core import Design
+    from freecad_harmonic.core.kinematics import wave_generator
+
+    from . import brute
+
+    rng = np.random.default_rng(seed)
+    d = Design(omega_star=omega)
+    m = d.module
+    outline = np.column_stack([rng.uniform(-2, 2, vertices) * m, rng.uniform(-1.5, 1.5, vertices) * m])
+    rays = rng.uniform(-2.5, 2.5, count) * d.pitch_angle
+    got = brute.envelope(outline, wave_generator(d), rays, d.pitch_angle, n_phi)
+    X, Y = brute.tooth_in_cs_frame(outline, wave_generator(d), np.linspace(-np.pi / 2, np.pi / 2, n_phi))
+    for k, ray in enumerate(rays):
+        want, margin = -np.inf, np.inf
+        for x, y in zip(X, Y):
+            pts = np.column_stack([x, y])
+            for shift in (-1, 0, 1):
+                hit, near = _largest_hit(pts[:-1], pts[1:], np.sin(ray - shift * d.pitch_angle),
+                                         np.cos(ray - shift * d.pitch_angle))
+                want, margin = max(want, hit), min(margin, near)
+        assume(margin > 1e-9)
+        assert got[k] == want or abs(got[k] - want) <= 1e-9 * abs(want), (k, got[k], want)

@@ -206,6 +206,9 @@ def main():
         report["opt_message"] = opt.message.text()
         report["opt_checks"] = [check.text() for check in opt.checks.values()]
         report["opt_best_pairs"] = opt.best.best_row["figures"]["teeth_in_contact"] if opt.best else None
+        # the goal (tooth pairs, the worst over the omega* band) of the drive and of the best
+        report["opt_goal"] = [opt.best.goal_value(opt.best.start_row), opt.best.goal_value(opt.best.best_row)] \
+            if opt.best else None
         report["opt_window"] = grab(opt, "optimize_window.png")
         done = time.perf_counter()
         dialogs._Work.message = real_message
