@@ -118,6 +118,7 @@ def test_a_thick_rim_gets_a_longer_row():
     assert c["load_node_off_mm"] < 1e-9
 
 
+@pytest.mark.once_on("1.0")
 def test_the_load_command_runs_the_checks(tmp_path):
     """`load --fem-check` on the default cup: every check in report.json, each within the
     bound docs/load.md states for it (rim, tube and tooth within 10 %, the tooth also at

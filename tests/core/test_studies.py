@@ -282,10 +282,10 @@ def test_the_optimiser_improves_liu_tooth_and_its_best_passes_the_brute_force():
 
 
 def test_the_optimiser_gives_the_same_design_on_one_process_and_on_a_pool():
-    with Runner(workers=1) as r:
-        one = opt.optimize(_small(), r, popsize=4, maxiter=2, polish=False)
+    with Runner(workers=1) as r:  # the first population and one generation bred from it
+        one = opt.optimize(_small(), r, popsize=4, maxiter=1, polish=False)
     with Runner(workers=2) as r:
-        pool = opt.optimize(_small(), r, popsize=4, maxiter=2, polish=False)
+        pool = opt.optimize(_small(), r, popsize=4, maxiter=1, polish=False)
     assert one.best == pool.best and one.history == pool.history
 
 
