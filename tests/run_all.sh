@@ -15,7 +15,8 @@ ROOT=${FH_TRIXIE_ROOT:-/var/cache/freecad-harmonic/trixie}
 # run whole on both; without the chroot the host runs everything.
 CHROOT_CORE=(test_envelope test_wave_generators test_hostile test_inputs
              test_load test_outputs test_round_tip test_pancake test_pins test_exports)
-# The FreeCAD tests marked once_on (tests/conftest.py: FEM checks of CalculiX's physics)
+# The FreeCAD tests marked once_on (tests/conftest.py: CalculiX's physics, further sizes of a
+# solid built on both, one of each pair of STEP round trips)
 # run on the version they name only, with the whole suite.
 skip_in_chroot=() skip_on_host=() share_host="" share_chroot=""
 if [ $# -eq 0 ]; then

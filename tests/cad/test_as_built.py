@@ -171,6 +171,9 @@ def _wg(design, r_n, omega):
     return Ellipse(*args, b=ellipse_b(r_n + omega * design.module, 2 * np.pi * r_n))
 
 
+# the ring on FreeCAD 1.0, the cup on 0.20: each version's solids measured once a suite
+# (tests/conftest.py, once_on); a run of one version alone takes both
+@pytest.mark.once_on("1.0")
 def test_default_ring_as_built_meshes_without_penetration(doc, tmp_path):
     obj, d, cs, fs = built(doc, tmp_path)
     m, w = d.module, d.face_width
@@ -189,6 +192,7 @@ def test_default_ring_as_built_meshes_without_penetration(doc, tmp_path):
     assert depth < PENETRATION * m, f"the built flexspline penetrates the built circular spline by {depth * 1e3:.4f} um"
 
 
+@pytest.mark.once_on("0.20")
 def test_default_cup_as_built_meshes_without_penetration_at_every_section(doc, tmp_path):
     # the cup's flexspline as built: its STEP (97 MB of ruled polyline faces) took 18.5 s
     # to read, and test_flexbody reads a smaller cup's back

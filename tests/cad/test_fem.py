@@ -235,7 +235,7 @@ def test_cancel_during_the_solve_kills_calculix_and_leaves_nothing(doc, tmp_path
     assert "Job finished" not in log  # CalculiX was stopped, not waited for
 
 
-@pytest.mark.once_on("0.20")
+@pytest.mark.once_on("1.0")
 @needs_fem
 def test_cup_tooth_ring_follows_the_coning(doc, tmp_path):
     # a cup's bore follows w(z) = w0 z / L_ref: the open end bends more than the rear

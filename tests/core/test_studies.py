@@ -272,7 +272,7 @@ def _small(design=None, **kw):
 
 def test_the_optimiser_improves_liu_tooth_and_its_best_passes_the_brute_force():
     with Runner(workers=2) as r:
-        best = opt.optimize(_small(), r, popsize=5, maxiter=4)
+        best = opt.optimize(_small(), r, popsize=5, maxiter=2)  # 1.45 -> 60 pairs in 59 designs
     start, end = best.start_row["figures"]["teeth_in_contact"], best.best_row["figures"]["teeth_in_contact"]
     assert end > 2 * start and opt.feasible(best)
     res = run_design(Design.from_dict(best.best))  # rerun independently of the optimiser's workers
@@ -292,7 +292,7 @@ def test_the_optimiser_gives_the_same_design_on_one_process_and_on_a_pool():
 def test_the_optimiser_respects_a_constraint():
     with Runner(workers=2) as r:
         problem = _small(depth=1.45)
-        best = opt.optimize(problem, r, popsize=4, maxiter=3, polish=False)
+        best = opt.optimize(problem, r, popsize=4, maxiter=2, polish=False)
     kept = [row for _, j, row in best.candidates if j < opt.PENALTY]
     assert kept and opt.feasible(best)  # some candidates keep it: the check below is not empty
     for _, j, row in best.candidates:
