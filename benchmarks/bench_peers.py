@@ -31,7 +31,9 @@ Each round runs, in fresh processes of their own, for every peer and then for us
 
 Alternating peer and engine round by round is what makes the ratios mean something on
 a machine whose speed swings from minute to minute. A peer that cannot be obtained or
-run is one line saying why; the others are still measured.
+run is one line saying why; the others are still measured (none measured: exit 2).
+On a machine without a way to GitHub, give a folder that holds the repositories, e.g.
+``--source "/srv/mirrors/{owner}+{name}/repo"``.
 """
 import argparse
 import io
@@ -227,6 +229,9 @@ def main(argv=None):
                     peers.pop(label)
                     rows.pop(label)
             print(f"round {k + 1} of {args.rounds} done; load {os.getloadavg()[0]:.2f}", flush=True)
+    if not any(row["peer"] for row in rows.values()):
+        print("no peer was measured")
+        sys.exit(2)
     for label, row in rows.items():
         if not row["peer"]:
             continue
