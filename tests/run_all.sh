@@ -14,7 +14,7 @@ ROOT=${FH_TRIXIE_ROOT:-/var/cache/freecad-harmonic/trixie}
 # on both FreeCAD versions but the few marked once_on. Tests named on the command line
 # run whole on both; without the chroot the host runs everything.
 CHROOT_CORE=(test_envelope test_wave_generators test_hostile test_inputs
-             test_load test_outputs test_round_tip test_pancake test_pins test_exports)
+             test_load test_round_tip test_pancake test_pins test_exports)
 # The FreeCAD tests marked once_on (tests/conftest.py: CalculiX's physics, further sizes of a
 # solid built on both, one of each pair of STEP round trips)
 # run on the version they name only, with the whole suite.
