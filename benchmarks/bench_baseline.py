@@ -17,16 +17,15 @@ on a machine whose speed swings from minute to minute (a VM's neighbours): the r
 docs/BENCHMARKS.md come from runs like these.
 """
 import argparse
-import io
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
-import tarfile
 import tempfile
 import time
+
+import checkouts
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -54,13 +53,7 @@ print(json.dumps(out))
 
 def unpack(revision, into):
     """The tree of ``revision`` under ``into`` (git archive: no worktree left behind)."""
-    data = subprocess.run(["git", "-C", ROOT, "archive", "--format=tar", revision], check=True,
-                          capture_output=True).stdout
-    path = os.path.join(into, revision)
-    os.makedirs(path)
-    with tarfile.open(fileobj=io.BytesIO(data)) as tar:
-        tar.extractall(path)
-    return path
+    return checkouts.unpack(["git", "-C", ROOT], os.path.join(into, revision), revision)
 
 
 def engine(checkout, runs):
@@ -88,13 +81,12 @@ def main(argv=None):
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--runs", type=int, default=7)
     args = parser.parse_args(argv)
-    print(f"machine: {platform.node()} {platform.machine()}, {os.cpu_count()} cores, Python "
-          f"{platform.python_version()}; {time.strftime('%Y-%m-%d %H:%M')}; load {os.getloadavg()[0]:.2f}")
+    print(checkouts.machine_line())
     with tempfile.TemporaryDirectory() as scratch:
-        checkouts = {args.baseline: unpack(args.baseline, scratch), "this checkout": ROOT}
-        rows = {name: {"engine": [], "command": []} for name in checkouts}
+        trees = {args.baseline: unpack(args.baseline, scratch), "this checkout": ROOT}
+        rows = {name: {"engine": [], "command": []} for name in trees}
         for k in range(args.rounds):
-            for name, path in checkouts.items():
+            for name, path in trees.items():
                 rows[name]["engine"].append(engine(path, args.runs))
                 out = os.path.join(scratch, "out-" + name.replace(" ", "-"))  # each its own
                 rows[name]["command"] += command(path, args.runs, out)
@@ -105,12 +97,12 @@ def main(argv=None):
     for design in designs:
         for part in ("section", "run_design"):
             cells = []
-            for name in checkouts:
+            for name in trees:
                 best = [1e3 * r[design][part][0] for r in rows[name]["engine"]]
                 median = [1e3 * r[design][part][1] for r in rows[name]["engine"]]
                 cells.append(f"{name} {min(best):.0f}-{max(best):.0f} / {min(median):.0f}-{max(median):.0f}")
             print(f"   {design:13s} {part:10s}  " + "   ".join(cells))
-    medians = {name: statistics.median(rows[name]["command"]) for name in checkouts}
+    medians = {name: statistics.median(rows[name]["command"]) for name in trees}
     print(f"envelope as a process, median of {args.rounds * args.runs}: "
           + ", ".join(f"{name} {m:.2f} s" for name, m in medians.items())
           + f"; ratio {medians['this checkout'] / medians[args.baseline]:.2f}")

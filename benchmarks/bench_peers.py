@@ -36,16 +36,15 @@ On a machine without a way to GitHub, give a folder that holds the repositories,
 ``--source "/srv/mirrors/{owner}+{name}/repo"``.
 """
 import argparse
-import io
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
-import tarfile
 import tempfile
 import time
+
+import checkouts
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -104,26 +103,6 @@ def _script(setup, call):
     return TIMED.replace("{setup}", setup).replace("{call}", body)
 
 
-def _unpack(git, path):
-    """HEAD of the repository ``git`` (a git command prefix) into ``path``: ``git
-    archive``, or file by file when some blobs are absent (a mirror that left out its
-    largest files, videos and pictures: the code is what is run)."""
-    os.makedirs(path)
-    done = subprocess.run(git + ["archive", "--format=tar", "HEAD"], capture_output=True)
-    if done.returncode == 0:
-        with tarfile.open(fileobj=io.BytesIO(done.stdout)) as tar:
-            tar.extractall(path)
-        return
-    names = subprocess.run(git + ["ls-tree", "-r", "--name-only", "-z", "HEAD"], check=True,
-                           capture_output=True).stdout.decode().split("\0")
-    for name in filter(None, names):
-        blob = subprocess.run(git + ["show", f"HEAD:{name}"], capture_output=True)
-        if blob.returncode == 0:
-            os.makedirs(os.path.dirname(os.path.join(path, name)), exist_ok=True)
-            with open(os.path.join(path, name), "wb") as fh:
-                fh.write(blob.stdout)
-
-
 def obtain(repo, sources, into):
     """(folder, commit) of ``repo`` unpacked under ``into`` from the first source that
     gives it; raises RuntimeError naming what each source said."""
@@ -137,7 +116,7 @@ def obtain(repo, sources, into):
                 bare = subprocess.run(["git", "--git-dir", src, "rev-parse", "--is-bare-repository"],
                                       capture_output=True, text=True).stdout.strip() == "true"
                 git = ["git", "--git-dir", src] if bare else ["git", "-C", src]
-                _unpack(git, path)
+                checkouts.unpack(git, path)
                 commit = subprocess.run(git + ["rev-parse", "HEAD"], capture_output=True, text=True).stdout
             else:
                 subprocess.run(["git", "clone", "-q", "--depth", "1", src, path], check=True, capture_output=True,
@@ -182,8 +161,7 @@ def main(argv=None):
     parser.add_argument("--runs", type=int, default=3)
     args = parser.parse_args(argv)
     sources = args.source or ["https://github.com/{repo}.git"]
-    print(f"machine: {platform.node()} {platform.machine()}, {os.cpu_count()} cores, Python "
-          f"{platform.python_version()}; {time.strftime('%Y-%m-%d %H:%M')}; load {os.getloadavg()[0]:.2f}")
+    print(checkouts.machine_line())
     rows = {}
     with tempfile.TemporaryDirectory() as scratch:
         shim = os.path.join(scratch, "shim")

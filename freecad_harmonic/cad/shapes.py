@@ -183,7 +183,7 @@ def counter_clockwise(wire):
     Gauss-Legendre per knot span): a polyline of the whole wire took 0.6 s on a
     drawing's outline of a few thousand edges."""
     edges = wire.OrderedEdges
-    ends = [(edge.valueAt(edge.ParameterRange[0]), edge.valueAt(edge.ParameterRange[1])) for edge in edges]
+    ends = _ends(edges)
     xg, wg = np.polynomial.legendre.leggauss(8)
     parts = _edges_green(edges, ends, xg, wg)
     return sum(-v if edge.Orientation == "Reversed" else v for edge, v in zip(edges, parts)) > 0
@@ -278,15 +278,17 @@ def section_area(shape, z=0.0, order=16):
     return total / 2
 
 
+def _ends(edges):
+    """The points at each edge's first and last parameter."""
+    return [(edge.valueAt(edge.ParameterRange[0]), edge.valueAt(edge.ParameterRange[1])) for edge in edges]
+
+
 def _loop(wire):
     """(edges, ends, signs) of a closed wire: its edges in order, the points at each
     one's first and last parameter, and +1 or -1 for each as its parameter direction
     continues the chain or not (orientation flags are not trusted)."""
     edges = wire.OrderedEdges
-    ends = []
-    for edge in edges:
-        u0, u1 = edge.ParameterRange
-        ends.append((edge.valueAt(u0), edge.valueAt(u1)))
+    ends = _ends(edges)
     # the chain starts at the end of the first edge that its second edge does not touch
     nxt = ends[1] if len(edges) > 1 else ()
     a, b = ends[0]

@@ -197,7 +197,7 @@ def main():
         real_message = dialogs._Work.message
         dialogs._Work.message = lambda self, fraction, text: (progress.append((time.perf_counter(), text)),
                                                               real_message(self, fraction, text))
-        for key, check in opt.checks.items():  # one variable, one generation: 35 designs
+        for key, check in opt.checks.items():  # one variable, one generation: 30 designs
             check.setChecked(key == "omega_star")  # (tests/core/test_studies runs the long ones)
         opt.generations.setValue(1)
         report["drive_verdict"] = drive.Verdict
